@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+project(acausim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ACAUSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ACAUSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ACAUSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ACAUSIM_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(ACAUSIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(ACAUSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunlinsolklu sunlinsoldense sunmatrixsparse sunmatrixdense)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# ---- engine: knows nothing of mechanics ----
+add_library(acausim_engine
+  engine/expr/Expression.cpp
+  engine/expr/Transform.cpp
+  engine/expr/Differentiation.cpp
+  engine/model/Component.cpp
+  engine/model/FlatSystem.cpp
+  engine/model/Flatten.cpp
+  engine/structure/Matching.cpp
+  engine/structure/Pantelides.cpp
+  engine/structure/DummyDerivatives.cpp
+  engine/structure/BlockTriangular.cpp
+  engine/transform/BalanceCheck.cpp
+  engine/transform/AliasElimination.cpp
+  engine/transform/IndexReduction.cpp
+  engine/compile/Tape.cpp
+  engine/compile/SymbolicJacobian.cpp
+  engine/compile/CompiledModel.cpp
+  engine/solve/ParameterValues.cpp
+  engine/solve/Initialization.cpp
+  engine/solve/IntegratorLayout.cpp
+  engine/solve/ResultSink.cpp
+  engine/solve/Simulation.cpp
+  engine/io/CsvWriter.cpp
+  engine/io/SummaryJson.cpp
+)
+target_include_directories(acausim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(acausim_engine
+  PUBLIC Threads::Threads
+  PRIVATE SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
+          SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense Eigen3::Eigen)
+
+# ---- components: knows nothing of IDA ----
+file(GLOB_RECURSE ACAUSIM_COMPONENT_SOURCES CONFIGURE_DEPENDS components/*.cpp)
+add_library(acausim_components ${ACAUSIM_COMPONENT_SOURCES})
+target_link_libraries(acausim_components PUBLIC acausim_engine)
+
+# ---- models: runnable examples built only from components, plus the command ----
+file(GLOB ACAUSIM_MODEL_SOURCES CONFIGURE_DEPENDS models/*.cpp)
+list(FILTER ACAUSIM_MODEL_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(acausim_models ${ACAUSIM_MODEL_SOURCES})
+target_link_libraries(acausim_models PUBLIC acausim_components)
+
+add_executable(acausim models/main.cpp)
+target_link_libraries(acausim PRIVATE acausim_models)
+
+if(ACAUSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ACAUSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

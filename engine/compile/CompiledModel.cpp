@@ -1,0 +1,115 @@
+#include "engine/compile/CompiledModel.h"
+
+#include <chrono>
+#include <unordered_map>
+
+#include "engine/expr/Transform.h"
+#include "engine/model/Flatten.h"
+#include "engine/transform/BalanceCheck.h"
+#include "engine/transform/IndexReduction.h"
+
+namespace acausim {
+
+namespace {
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+std::shared_ptr<const CompiledModel> compileModel(const Component& root, const CompileOptions& options) {
+  auto model = std::make_shared<CompiledModel>();
+  model->name = options.name;
+  CompileStatistics& stats = model->statistics;
+
+  auto clock = std::chrono::steady_clock::now();
+  FlatSystem flat = flatten(root);
+  stats.flatVariables = flat.unknownCount();
+  stats.flatEquations = static_cast<int>(flat.equations.size());
+  checkBalance(flat);
+  // Output columns in declaration order: every base variable the user declared.
+  std::vector<std::string> declared;
+  for (const auto& v : flat.variables)
+    if (v.derivativeOf < 0) declared.push_back(v.name);
+  stats.flattenSeconds = secondsSince(clock);
+
+  clock = std::chrono::steady_clock::now();
+  AliasResult aliasResult;
+  if (options.eliminateAliases) {
+    aliasResult = eliminateAliases(flat);
+  } else {
+    aliasResult.system = std::move(flat);
+  }
+  stats.aliasVariablesRemoved = static_cast<int>(aliasResult.aliases.size());
+  stats.reducedVariables = aliasResult.system.unknownCount();
+  stats.reducedEquations = static_cast<int>(aliasResult.system.equations.size());
+  stats.aliasSeconds = secondsSince(clock);
+
+  clock = std::chrono::steady_clock::now();
+  IndexReducedSystem reduced = reduceIndex(std::move(aliasResult.system));
+  model->system = std::move(reduced.system);
+  model->structure = std::move(reduced.structure);
+  model->matching = std::move(reduced.matching);
+  model->differentiatedEquations = std::move(reduced.differentiatedEquations);
+  model->index = reduced.index;
+  model->aliases = std::move(aliasResult.aliases);
+  stats.augmentedVariables = model->variableCount();
+  stats.augmentedEquations = static_cast<int>(model->system.equations.size());
+  model->variableOccurs.assign(model->variableCount(), false);
+  for (const auto& row : model->structure.incidence)
+    for (int v : row) model->variableOccurs[v] = true;
+  stats.indexReductionSeconds = secondsSince(clock);
+
+  clock = std::chrono::steady_clock::now();
+  model->jacobian = symbolicJacobian(model->system);
+  stats.jacobianEntries = static_cast<int>(model->jacobian.size());
+  stats.jacobianSeconds = secondsSince(clock);
+
+  clock = std::chrono::steady_clock::now();
+  const CompiledModel& m = *model;
+  auto slot = [&m](const ExpressionNode& leaf) {
+    switch (leaf.operation) {
+      case Operation::Variable: return static_cast<int>(leaf.index);
+      case Operation::Parameter: return m.parameterSlot(static_cast<int>(leaf.index));
+      case Operation::Time: return m.timeSlot();
+      default: return -1;
+    }
+  };
+  {
+    TapeBuilder b(model->inputCount(), slot);
+    for (const auto& e : model->system.equations) b.addOutput(e.residual);
+    model->residualTape = b.build();
+  }
+  {
+    TapeBuilder b(model->inputCount(), slot);
+    for (const auto& j : model->jacobian) b.addOutput(j.value);
+    model->jacobianTape = b.build();
+  }
+  {
+    TapeBuilder b(model->inputCount(), slot);
+    std::unordered_map<std::string, int> variableIndex;
+    for (std::size_t v = 0; v < model->system.variables.size(); ++v) variableIndex[model->system.variables[v].name] = static_cast<int>(v);
+    std::unordered_map<std::string, const AliasVariable*> aliasIndex;
+    for (const auto& a : model->aliases) aliasIndex[a.variable.name] = &a;
+    for (const auto& name : declared) {
+      auto found = variableIndex.find(name);
+      if (found != variableIndex.end()) {
+        const int v = found->second;
+        b.addOutput(model->system.variable(v));
+        model->outputs.push_back({name, model->system.variables[v].unit});
+        continue;
+      }
+      auto alias = aliasIndex.find(name);
+      if (alias != aliasIndex.end()) {
+        b.addOutput(alias->second->value);
+        model->outputs.push_back({name, alias->second->variable.unit});
+      }
+    }
+    model->outputTape = b.build();
+  }
+  stats.residualInstructions = model->residualTape.instructionCount();
+  stats.jacobianInstructions = model->jacobianTape.instructionCount();
+  stats.tapeSeconds = secondsSince(clock);
+  return model;
+}
+
+}  // namespace acausim

@@ -1,0 +1,38 @@
+#pragma once
+// Symbolic forward-mode differentiation of expression graphs.
+//
+// One routine serves both uses of the compiler:
+//  * partial derivatives dF/dv for the Jacobian (seed: 1 on leaf v, 0 elsewhere);
+//  * total time derivatives d/dt for index reduction (seed: der(v) on each variable,
+//    1 on time, 0 on parameters), i.e. the chain rule dF/dt = sum dF/dv * der(v) + dF/dt.
+// Shared nodes are differentiated once (memoised), so the result stays a DAG.
+
+#include <unordered_map>
+
+#include "engine/expr/Expression.h"
+
+namespace acausim {
+
+/// Derivative of a leaf in the chosen direction.
+using LeafDerivative = std::function<Expression(const ExpressionNode& leaf)>;
+
+class Differentiator {
+ public:
+  explicit Differentiator(LeafDerivative seed) : seed_(std::move(seed)) {}
+  Expression operator()(const Expression& e);
+
+ private:
+  LeafDerivative seed_;
+  // Memo by node address; the key expression is stored too, so that no address can be
+  // freed and reused by another node while this object lives.
+  std::unordered_map<const ExpressionNode*, std::pair<Expression, Expression>> memo_;
+};
+
+/// dE/d(leaf of kind `kind` with index `index`), other leaves held constant.
+Expression partialDerivative(const Expression& e, Operation kind, std::int64_t index);
+
+/// d/dt of a flat expression; `derivativeOfVariable(i)` returns the expression standing for
+/// der(variable i) (the caller creates derivative variables on demand).
+Expression timeDerivative(const Expression& e, const std::function<Expression(std::int64_t variable)>& derivativeOfVariable);
+
+}  // namespace acausim

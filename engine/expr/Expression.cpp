@@ -1,0 +1,314 @@
+#include "engine/expr/Expression.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "engine/expr/ScalarOperation.h"
+
+namespace acausim {
+
+namespace {
+
+struct OperationInfo {
+  const char* name;
+  int arity;
+};
+
+OperationInfo info(Operation operation) {
+  switch (operation) {
+    case Operation::Constant: return {"constant", 0};
+    case Operation::Symbol: return {"symbol", 0};
+    case Operation::Variable: return {"variable", 0};
+    case Operation::Parameter: return {"parameter", 0};
+    case Operation::Time: return {"time", 0};
+    case Operation::Derivative: return {"der", 1};
+    case Operation::Add: return {"+", 2};
+    case Operation::Subtract: return {"-", 2};
+    case Operation::Multiply: return {"*", 2};
+    case Operation::Divide: return {"/", 2};
+    case Operation::Negate: return {"-", 1};
+    case Operation::Power: return {"^", 2};
+    case Operation::Sin: return {"sin", 1};
+    case Operation::Cos: return {"cos", 1};
+    case Operation::Tan: return {"tan", 1};
+    case Operation::Asin: return {"asin", 1};
+    case Operation::Acos: return {"acos", 1};
+    case Operation::Atan: return {"atan", 1};
+    case Operation::Atan2: return {"atan2", 2};
+    case Operation::Exp: return {"exp", 1};
+    case Operation::Log: return {"log", 1};
+    case Operation::Sqrt: return {"sqrt", 1};
+    case Operation::Abs: return {"abs", 1};
+    case Operation::Sign: return {"sign", 1};
+    case Operation::Min: return {"min", 2};
+    case Operation::Max: return {"max", 2};
+    case Operation::IfThenElse: return {"if", 3};
+    case Operation::Less: return {"<", 2};
+    case Operation::LessEqual: return {"<=", 2};
+    case Operation::Greater: return {">", 2};
+    case Operation::GreaterEqual: return {">=", 2};
+    case Operation::And: return {"and", 2};
+    case Operation::Or: return {"or", 2};
+    case Operation::Not: return {"not", 1};
+    case Operation::NoEvent: return {"noEvent", 1};
+  }
+  return {"?", 0};
+}
+
+const Expression& zeroExpression() {
+  static const Expression zero(std::make_shared<const ExpressionNode>(ExpressionNode{Operation::Constant, 0.0, -1, {}, 0}));
+  return zero;
+}
+
+NodePointer newNode(Operation operation, double value, std::int64_t index, std::vector<Expression> arguments) {
+  std::size_t depth = 0;
+  for (const auto& a : arguments) depth = std::max(depth, a.node().depth + 1);
+  return std::make_shared<const ExpressionNode>(ExpressionNode{operation, value, index, std::move(arguments), depth});
+}
+
+// Algebraic identities applied at construction. They keep symbolic derivatives small
+// (most partial derivatives of mechanics equations are 0, 1 or a single factor).
+bool simplify(Operation op, const std::vector<Expression>& a, Expression& out) {
+  auto is = [&](std::size_t i, double v) { return a[i].isConstant(v); };
+  switch (op) {
+    case Operation::Add:
+      if (is(0, 0)) { out = a[1]; return true; }
+      if (is(1, 0)) { out = a[0]; return true; }
+      if (a[1].operation() == Operation::Negate) { out = a[0] - a[1].argument(0); return true; }
+      break;
+    case Operation::Subtract:
+      if (is(1, 0)) { out = a[0]; return true; }
+      if (is(0, 0)) { out = -a[1]; return true; }
+      if (a[0].sameNodeAs(a[1])) { out = constant(0.0); return true; }
+      if (a[1].operation() == Operation::Negate) { out = a[0] + a[1].argument(0); return true; }
+      break;
+    case Operation::Multiply:
+      if (is(0, 0) || is(1, 0)) { out = constant(0.0); return true; }
+      if (is(0, 1)) { out = a[1]; return true; }
+      if (is(1, 1)) { out = a[0]; return true; }
+      if (is(0, -1)) { out = -a[1]; return true; }
+      if (is(1, -1)) { out = -a[0]; return true; }
+      break;
+    case Operation::Divide:
+      if (is(0, 0)) { out = constant(0.0); return true; }
+      if (is(1, 1)) { out = a[0]; return true; }
+      if (is(1, -1)) { out = -a[0]; return true; }
+      break;
+    case Operation::Negate:
+      if (a[0].operation() == Operation::Negate) { out = a[0].argument(0); return true; }
+      break;
+    case Operation::Power:
+      if (is(1, 1)) { out = a[0]; return true; }
+      if (is(1, 0)) { out = constant(1.0); return true; }
+      break;
+    case Operation::IfThenElse:
+      if (a[1].sameNodeAs(a[2])) { out = a[1]; return true; }
+      break;
+    case Operation::NoEvent:
+      if (a[0].isConstant() || a[0].operation() == Operation::NoEvent) { out = a[0]; return true; }
+      break;
+    default: break;
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* operationName(Operation operation) { return info(operation).name; }
+int operationArity(Operation operation) { return info(operation).arity; }
+bool isRelation(Operation operation) {
+  return operation == Operation::Less || operation == Operation::LessEqual || operation == Operation::Greater ||
+         operation == Operation::GreaterEqual;
+}
+
+Expression::Expression() : node_(zeroExpression().node_) {}
+Expression::Expression(double value) : node_(newNode(Operation::Constant, value, -1, {})) {}
+Expression::Expression(int value) : Expression(static_cast<double>(value)) {}
+
+Operation Expression::operation() const { return node_->operation; }
+bool Expression::isConstant() const { return node_->operation == Operation::Constant; }
+bool Expression::isConstant(double value) const { return isConstant() && node_->value == value; }
+double Expression::constantValue() const { return node_->value; }
+std::int64_t Expression::index() const { return node_->index; }
+std::size_t Expression::argumentCount() const { return node_->arguments.size(); }
+const Expression& Expression::argument(std::size_t i) const { return node_->arguments.at(i); }
+
+Expression constant(double value) { return Expression(value); }
+Expression time() { return makeLeaf(Operation::Time, -1); }
+
+Expression makeLeaf(Operation operation, std::int64_t index) {
+  if (operationArity(operation) != 0 || operation == Operation::Constant)
+    throw std::logic_error(std::string("makeLeaf: not a named leaf: ") + operationName(operation));
+  return Expression(newNode(operation, 0.0, index, {}));
+}
+
+Expression makeNode(Operation operation, std::vector<Expression> arguments) {
+  const int arity = operationArity(operation);
+  if (arity == 0 || static_cast<int>(arguments.size()) != arity)
+    throw std::logic_error(std::string("makeNode: wrong argument count for ") + operationName(operation));
+  bool allConstant = operation != Operation::Derivative;
+  for (const auto& a : arguments) allConstant = allConstant && a.isConstant();
+  if (allConstant) {
+    double x[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < arguments.size(); ++i) x[i] = arguments[i].constantValue();
+    return constant(applyOperation(operation, x[0], x[1], x[2]));
+  }
+  if (operation == Operation::Derivative && arguments[0].isConstant()) return constant(0.0);
+  Expression simplified;
+  if (simplify(operation, arguments, simplified)) return simplified;
+  return Expression(newNode(operation, 0.0, -1, std::move(arguments)));
+}
+
+Expression operator+(const Expression& a, const Expression& b) { return makeNode(Operation::Add, {a, b}); }
+Expression operator-(const Expression& a, const Expression& b) { return makeNode(Operation::Subtract, {a, b}); }
+Expression operator*(const Expression& a, const Expression& b) { return makeNode(Operation::Multiply, {a, b}); }
+Expression operator/(const Expression& a, const Expression& b) { return makeNode(Operation::Divide, {a, b}); }
+Expression operator-(const Expression& a) { return makeNode(Operation::Negate, {a}); }
+Expression& operator+=(Expression& a, const Expression& b) { return a = a + b; }
+Expression& operator-=(Expression& a, const Expression& b) { return a = a - b; }
+Expression& operator*=(Expression& a, const Expression& b) { return a = a * b; }
+
+Expression pow(const Expression& base, const Expression& exponent) { return makeNode(Operation::Power, {base, exponent}); }
+Expression sin(const Expression& x) { return makeNode(Operation::Sin, {x}); }
+Expression cos(const Expression& x) { return makeNode(Operation::Cos, {x}); }
+Expression tan(const Expression& x) { return makeNode(Operation::Tan, {x}); }
+Expression asin(const Expression& x) { return makeNode(Operation::Asin, {x}); }
+Expression acos(const Expression& x) { return makeNode(Operation::Acos, {x}); }
+Expression atan(const Expression& x) { return makeNode(Operation::Atan, {x}); }
+Expression atan2(const Expression& y, const Expression& x) { return makeNode(Operation::Atan2, {y, x}); }
+Expression exp(const Expression& x) { return makeNode(Operation::Exp, {x}); }
+Expression log(const Expression& x) { return makeNode(Operation::Log, {x}); }
+Expression sqrt(const Expression& x) { return makeNode(Operation::Sqrt, {x}); }
+Expression abs(const Expression& x) { return makeNode(Operation::Abs, {x}); }
+Expression sign(const Expression& x) { return makeNode(Operation::Sign, {x}); }
+Expression min(const Expression& a, const Expression& b) { return makeNode(Operation::Min, {a, b}); }
+Expression max(const Expression& a, const Expression& b) { return makeNode(Operation::Max, {a, b}); }
+Expression square(const Expression& x) { return x * x; }
+
+Expression operator<(const Expression& a, const Expression& b) { return makeNode(Operation::Less, {a, b}); }
+Expression operator<=(const Expression& a, const Expression& b) { return makeNode(Operation::LessEqual, {a, b}); }
+Expression operator>(const Expression& a, const Expression& b) { return makeNode(Operation::Greater, {a, b}); }
+Expression operator>=(const Expression& a, const Expression& b) { return makeNode(Operation::GreaterEqual, {a, b}); }
+Expression operator&&(const Expression& a, const Expression& b) { return makeNode(Operation::And, {a, b}); }
+Expression operator||(const Expression& a, const Expression& b) { return makeNode(Operation::Or, {a, b}); }
+Expression operator!(const Expression& a) { return makeNode(Operation::Not, {a}); }
+Expression ifThenElse(const Expression& condition, const Expression& a, const Expression& b) {
+  return makeNode(Operation::IfThenElse, {condition, a, b});
+}
+Expression noEvent(const Expression& x) { return makeNode(Operation::NoEvent, {x}); }
+Expression der(const Expression& x) { return makeNode(Operation::Derivative, {x}); }
+
+Equation operator==(const Expression& lhs, const Expression& rhs) { return Equation{lhs, rhs}; }
+
+namespace {
+
+int precedence(Operation op) {
+  switch (op) {
+    case Operation::Or: return 1;
+    case Operation::And: return 2;
+    case Operation::Less:
+    case Operation::LessEqual:
+    case Operation::Greater:
+    case Operation::GreaterEqual: return 3;
+    case Operation::Add:
+    case Operation::Subtract: return 4;
+    case Operation::Multiply:
+    case Operation::Divide: return 5;
+    case Operation::Negate: return 6;
+    case Operation::Power: return 7;
+    default: return 10;
+  }
+}
+
+void print(std::ostream& out, const Expression& e, const LeafNamer& namer, int budget) {
+  const ExpressionNode& n = e.node();
+  if (budget <= 0) {
+    out << "...";
+    return;
+  }
+  switch (n.operation) {
+    case Operation::Constant: {
+      std::ostringstream s;
+      s.precision(12);
+      s << n.value;
+      out << s.str();
+      return;
+    }
+    case Operation::Time: out << "time"; return;
+    case Operation::Symbol:
+    case Operation::Variable:
+    case Operation::Parameter: out << namer(n); return;
+    default: break;
+  }
+  const int p = precedence(n.operation);
+  auto child = [&](std::size_t i, bool rightAssociative) {
+    const Expression& c = n.arguments[i];
+    const int pc = precedence(c.operation());
+    const bool parens = pc < p || (rightAssociative && pc == p && pc < 10);
+    if (parens) out << '(';
+    print(out, c, namer, budget - 1);
+    if (parens) out << ')';
+  };
+  switch (n.operation) {
+    case Operation::Add:
+    case Operation::Subtract:
+    case Operation::Multiply:
+    case Operation::Divide:
+    case Operation::Power:
+    case Operation::Less:
+    case Operation::LessEqual:
+    case Operation::Greater:
+    case Operation::GreaterEqual:
+    case Operation::And:
+    case Operation::Or:
+      child(0, false);
+      out << ' ' << operationName(n.operation) << ' ';
+      child(1, n.operation != Operation::Add && n.operation != Operation::Multiply);
+      return;
+    case Operation::Negate:
+      out << '-';
+      child(0, true);
+      return;
+    case Operation::IfThenElse:
+      out << "(if ";
+      print(out, n.arguments[0], namer, budget - 1);
+      out << " then ";
+      print(out, n.arguments[1], namer, budget - 1);
+      out << " else ";
+      print(out, n.arguments[2], namer, budget - 1);
+      out << ')';
+      return;
+    default:
+      out << operationName(n.operation) << '(';
+      for (std::size_t i = 0; i < n.arguments.size(); ++i) {
+        if (i) out << ", ";
+        print(out, n.arguments[i], namer, budget - 1);
+      }
+      out << ')';
+  }
+}
+
+}  // namespace
+
+std::string toString(const Expression& e, const LeafNamer& namer) {
+  std::ostringstream out;
+  print(out, e, namer, 24);
+  return out.str();
+}
+
+std::size_t countNodes(const Expression& e) {
+  std::unordered_set<const ExpressionNode*> seen;
+  std::vector<const ExpressionNode*> stack{e.get()};
+  while (!stack.empty()) {
+    const ExpressionNode* n = stack.back();
+    stack.pop_back();
+    if (!seen.insert(n).second) continue;
+    for (const auto& a : n->arguments) stack.push_back(a.get());
+  }
+  return seen.size();
+}
+
+}  // namespace acausim

@@ -1,0 +1,173 @@
+#pragma once
+// Immutable, reference-counted expression graph (the CasADi "SX" idea: small op codes,
+// shared sub-graphs, constant folding in the factory). Nodes never change after creation,
+// so one graph can be read by many threads and shared by many compiled models.
+//
+// Two leaf vocabularies live in the same node type:
+//  * before flattening, a component's declarations are `Symbol` leaves carrying a globally
+//    unique id (see model/Component.h);
+//  * after flattening, `Variable` and `Parameter` leaves carry an index into the flat tables.
+// `Derivative` only exists before flattening: flattening turns der(v) into its own variable.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace acausim {
+
+enum class Operation : std::uint8_t {
+  // leaves
+  Constant,
+  Symbol,     // index = symbol id (pre-flatten)
+  Variable,   // index = flat variable index
+  Parameter,  // index = flat parameter index
+  Time,
+  // time derivative of the single argument (pre-flatten only)
+  Derivative,
+  // arithmetic
+  Add,
+  Subtract,
+  Multiply,
+  Divide,
+  Negate,
+  Power,
+  // elementary functions
+  Sin,
+  Cos,
+  Tan,
+  Asin,
+  Acos,
+  Atan,
+  Atan2,
+  Exp,
+  Log,
+  Sqrt,
+  Abs,
+  Sign,
+  Min,
+  Max,
+  // logic: relations and connectives yield 1.0 or 0.0
+  IfThenElse,
+  Less,
+  LessEqual,
+  Greater,
+  GreaterEqual,
+  And,
+  Or,
+  Not,
+  // marks a sub-expression whose relations must not generate events
+  NoEvent,
+};
+
+/// Printable name of an operation ("sin", "+", ...).
+const char* operationName(Operation operation);
+/// Number of arguments an operation takes.
+int operationArity(Operation operation);
+/// True for Less, LessEqual, Greater, GreaterEqual.
+bool isRelation(Operation operation);
+
+class Expression;
+struct ExpressionNode;
+using NodePointer = std::shared_ptr<const ExpressionNode>;
+
+/// A handle to an immutable expression node. Copying is cheap (a reference count).
+class Expression {
+ public:
+  Expression();  // the constant 0
+  Expression(double value);  // NOLINT: implicit on purpose, so that 2*x reads naturally
+  Expression(int value);     // NOLINT
+  explicit Expression(NodePointer node) : node_(std::move(node)) {}
+
+  const ExpressionNode& node() const { return *node_; }
+  const ExpressionNode* get() const { return node_.get(); }
+  Operation operation() const;
+  bool isConstant() const;
+  bool isConstant(double value) const;  // exactly this constant
+  double constantValue() const;         // only for constants
+  std::int64_t index() const;           // for Symbol / Variable / Parameter leaves
+  std::size_t argumentCount() const;
+  const Expression& argument(std::size_t i) const;
+  /// Same node (pointer identity): the graph is built with sharing, so this is the cheap test.
+  bool sameNodeAs(const Expression& other) const { return node_ == other.node_; }
+
+ private:
+  NodePointer node_;
+};
+
+struct ExpressionNode {
+  Operation operation = Operation::Constant;
+  double value = 0.0;           // Constant
+  std::int64_t index = -1;      // Symbol id, Variable index or Parameter index
+  std::vector<Expression> arguments;
+  std::size_t depth = 0;        // longest path to a leaf; bounds recursion in printing
+};
+
+// ---- factory: every node is created here, with constant folding and identities ----
+Expression makeNode(Operation operation, std::vector<Expression> arguments);
+Expression makeLeaf(Operation operation, std::int64_t index);
+Expression constant(double value);
+Expression time();  // the independent variable t
+
+// ---- arithmetic ----
+Expression operator+(const Expression& a, const Expression& b);
+Expression operator-(const Expression& a, const Expression& b);
+Expression operator*(const Expression& a, const Expression& b);
+Expression operator/(const Expression& a, const Expression& b);
+Expression operator-(const Expression& a);
+Expression& operator+=(Expression& a, const Expression& b);
+Expression& operator-=(Expression& a, const Expression& b);
+Expression& operator*=(Expression& a, const Expression& b);
+
+Expression pow(const Expression& base, const Expression& exponent);
+Expression sin(const Expression& x);
+Expression cos(const Expression& x);
+Expression tan(const Expression& x);
+Expression asin(const Expression& x);
+Expression acos(const Expression& x);
+Expression atan(const Expression& x);
+Expression atan2(const Expression& y, const Expression& x);
+Expression exp(const Expression& x);
+Expression log(const Expression& x);
+Expression sqrt(const Expression& x);
+Expression abs(const Expression& x);
+Expression sign(const Expression& x);
+Expression min(const Expression& a, const Expression& b);
+Expression max(const Expression& a, const Expression& b);
+Expression square(const Expression& x);
+
+// ---- logic ----
+Expression operator<(const Expression& a, const Expression& b);
+Expression operator<=(const Expression& a, const Expression& b);
+Expression operator>(const Expression& a, const Expression& b);
+Expression operator>=(const Expression& a, const Expression& b);
+Expression operator&&(const Expression& a, const Expression& b);
+Expression operator||(const Expression& a, const Expression& b);
+Expression operator!(const Expression& a);
+/// if condition (non-zero) then a else b
+Expression ifThenElse(const Expression& condition, const Expression& a, const Expression& b);
+/// Relations inside are evaluated directly and never create events.
+Expression noEvent(const Expression& x);
+
+/// Time derivative of any expression; `der(x)` on a variable is the usual case.
+Expression der(const Expression& x);
+
+/// An equation lhs = rhs, written in models as `lhs == rhs`.
+struct Equation {
+  Expression lhs;
+  Expression rhs;
+  /// The residual lhs - rhs, whose zero the solver seeks.
+  Expression residual() const { return lhs - rhs; }
+};
+Equation operator==(const Expression& lhs, const Expression& rhs);
+
+/// Names the leaves when printing: receives the leaf node, returns its name.
+using LeafNamer = std::function<std::string(const ExpressionNode&)>;
+/// Infix text of an expression, for messages and `describe`. Deep graphs are abbreviated.
+std::string toString(const Expression& e, const LeafNamer& namer);
+
+/// Number of distinct nodes in the graph (shared nodes counted once).
+std::size_t countNodes(const Expression& e);
+
+}  // namespace acausim

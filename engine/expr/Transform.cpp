@@ -1,0 +1,100 @@
+#include "engine/expr/Transform.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+#include "engine/expr/ScalarOperation.h"
+
+namespace acausim {
+
+namespace {
+bool isRewritable(Operation op) {
+  return operationArity(op) == 0 || op == Operation::Derivative;
+}
+}  // namespace
+
+Expression Substitution::operator()(const Expression& e) {
+  auto found = memo_.find(e.get());
+  if (found != memo_.end()) return found->second.second;
+  Expression result = e;
+  bool done = false;
+  if (isRewritable(e.operation())) {
+    if (auto replacement = rewrite_(e)) {
+      result = *replacement;
+      done = true;
+    }
+  }
+  if (!done && e.argumentCount() > 0) {
+    std::vector<Expression> arguments;
+    arguments.reserve(e.argumentCount());
+    bool changed = false;
+    for (std::size_t i = 0; i < e.argumentCount(); ++i) {
+      arguments.push_back((*this)(e.argument(i)));
+      changed = changed || !arguments.back().sameNodeAs(e.argument(i));
+    }
+    if (changed) result = makeNode(e.operation(), std::move(arguments));
+  }
+  memo_.emplace(e.get(), std::make_pair(e, result));
+  return result;
+}
+
+Expression substitute(const Expression& e, const LeafRewriter& rewrite) {
+  Substitution s(rewrite);
+  return s(e);
+}
+
+namespace {
+double evaluateMemo(const Expression& e, const LeafValue& leafValue, std::unordered_map<const ExpressionNode*, double>& memo) {
+  auto found = memo.find(e.get());
+  if (found != memo.end()) return found->second;
+  const ExpressionNode& n = e.node();
+  double value;
+  if (n.operation == Operation::Constant) {
+    value = n.value;
+  } else if (n.arguments.empty() || n.operation == Operation::Derivative) {
+    value = leafValue(n);
+  } else {
+    double x[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < n.arguments.size(); ++i) x[i] = evaluateMemo(n.arguments[i], leafValue, memo);
+    value = applyOperation(n.operation, x[0], x[1], x[2]);
+  }
+  memo.emplace(e.get(), value);
+  return value;
+}
+}  // namespace
+
+double evaluate(const Expression& e, const LeafValue& leafValue) {
+  std::unordered_map<const ExpressionNode*, double> memo;
+  return evaluateMemo(e, leafValue, memo);
+}
+
+std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind) {
+  std::vector<std::int64_t> result;
+  std::unordered_set<const ExpressionNode*> seen;
+  std::vector<const ExpressionNode*> stack{e.get()};
+  while (!stack.empty()) {
+    const ExpressionNode* n = stack.back();
+    stack.pop_back();
+    if (!seen.insert(n).second) continue;
+    if (n->operation == kind && n->arguments.empty()) result.push_back(n->index);
+    for (const auto& a : n->arguments) stack.push_back(a.get());
+  }
+  std::sort(result.begin(), result.end());
+  result.erase(std::unique(result.begin(), result.end()), result.end());
+  return result;
+}
+
+bool containsLeaf(const Expression& e, Operation kind) {
+  std::unordered_set<const ExpressionNode*> seen;
+  std::vector<const ExpressionNode*> stack{e.get()};
+  while (!stack.empty()) {
+    const ExpressionNode* n = stack.back();
+    stack.pop_back();
+    if (n->operation == kind) return true;
+    if (!seen.insert(n).second) continue;
+    for (const auto& a : n->arguments) stack.push_back(a.get());
+  }
+  return false;
+}
+
+}  // namespace acausim

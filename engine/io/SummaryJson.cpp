@@ -1,0 +1,69 @@
+#include "engine/io/SummaryJson.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "engine/model/ModelError.h"
+
+namespace acausim {
+
+namespace {
+nlohmann::json number(double v) {
+  if (std::isfinite(v)) return v;
+  return nullptr;  // JSON has no NaN/inf
+}
+}  // namespace
+
+std::string summaryJson(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["model"] = s.model;
+  j["status"] = s.status;
+  if (!s.message.empty()) j["message"] = s.message;
+  nlohmann::ordered_json figures = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : s.figures) figures[k] = number(v);
+  for (const auto& [k, v] : s.flags) figures[k] = (v == "true") ? nlohmann::ordered_json(true) : (v == "false" ? nlohmann::ordered_json(false) : nlohmann::ordered_json(v));
+  j["summary"] = figures;
+  // Also at the top level, so that `jq .steps` style access works for the model's figures.
+  for (auto it = figures.begin(); it != figures.end(); ++it)
+    if (!j.contains(it.key())) j[it.key()] = it.value();
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : s.parameters) parameters[k] = number(v);
+  j["parameters"] = parameters;
+  j["settings"] = {{"t_start", s.options.startTime},
+                   {"t_end", s.options.endTime},
+                   {"dt", s.options.outputInterval},
+                   {"rtol", s.options.relativeTolerance},
+                   {"atol", s.options.absoluteTolerance},
+                   {"linear_solver", s.options.linearSolver == LinearSolverKind::Klu ? "klu" : "dense"},
+                   {"jacobian", s.options.jacobian == JacobianKind::Symbolic ? "symbolic" : "finite-difference"}};
+  const SolverStatistics& st = s.report.statistics;
+  j["solver"] = {{"steps", st.steps},
+                 {"residual_evaluations", st.residualEvaluations},
+                 {"jacobian_evaluations", st.jacobianEvaluations},
+                 {"nonlinear_iterations", st.nonlinearIterations},
+                 {"error_test_failures", st.errorTestFailures},
+                 {"convergence_failures", st.convergenceFailures},
+                 {"linear_solver_setups", st.linearSolverSetups},
+                 {"state_reselections", st.stateReselections},
+                 {"initialization_iterations", st.initializationIterations},
+                 {"integrator_unknowns", st.integratorUnknowns},
+                 {"jacobian_nonzeros", st.jacobianNonzeros},
+                 {"last_step_size", number(st.lastStepSize)},
+                 {"wall_seconds", st.wallSeconds}};
+  j["initial_states"] = s.report.initialStates;
+  nlohmann::ordered_json reselections = nlohmann::ordered_json::array();
+  for (const auto& r : s.report.reselections) reselections.push_back({{"time", r.time}, {"states", r.states}});
+  j["state_reselections"] = reselections;
+  j["end_time"] = s.report.endTime;
+  return j.dump(2) + "\n";
+}
+
+void writeSummaryJson(const std::string& path, const RunSummary& summary) {
+  std::ofstream out(path);
+  if (!out) throw ModelError("cannot write '" + path + "'");
+  out << summaryJson(summary);
+  if (!out) throw ModelError("writing '" + path + "' failed");
+}
+
+}  // namespace acausim

@@ -1,0 +1,207 @@
+#include "engine/model/Flatten.h"
+
+#include <map>
+#include <numeric>
+#include <set>
+#include <unordered_map>
+
+#include "engine/expr/Differentiation.h"
+#include "engine/expr/Transform.h"
+#include "engine/model/ModelError.h"
+
+namespace acausim {
+
+namespace {
+
+struct SymbolTarget {
+  Operation kind;  // Variable or Parameter
+  int index;
+};
+
+class Flattener {
+ public:
+  explicit Flattener(const Component& root) : root_(root) {}
+
+  FlatSystem run() {
+    declare(root_);
+    Substitution substitution([this](const Expression& e) { return rewrite(e); });
+    substitution_ = &substitution;
+    for (std::size_t i = 0; i < parameterDefaults_.size(); ++i) {
+      flat_.parameters[i].value = substitution(parameterDefaults_[i]);
+      if (containsLeaf(flat_.parameters[i].value, Operation::Variable))
+        throw ModelDefinitionError("parameter '" + flat_.parameters[i].name + "' depends on a variable; parameters may depend only on parameters");
+    }
+    for (std::size_t i = 0; i < startValues_.size(); ++i) {
+      if (!startValues_[i]) continue;
+      FlatVariable& v = flat_.variables[i];
+      v.start = substitution(*startValues_[i]);
+      v.hasStart = true;
+      if (containsLeaf(v.start, Operation::Variable))
+        throw ModelDefinitionError("start value of '" + v.name + "' depends on a variable; start values may depend only on parameters");
+    }
+    equations(root_, substitution);
+    connections(root_);
+    return std::move(flat_);
+  }
+
+ private:
+  void declare(const Component& c) {
+    ComponentCount count;
+    count.path = c.path().empty() ? "(model)" : c.path();
+    for (const auto& d : c.variables()) {
+      FlatVariable v;
+      v.name = c.prefix() + d.name;
+      v.component = c.path();
+      v.unit = d.options.unit;
+      v.description = d.options.description;
+      v.fixed = d.options.fixed;
+      v.nominal = d.options.nominal;
+      v.min = d.options.min;
+      v.max = d.options.max;
+      v.stateSelect = d.options.stateSelect;
+      v.flow = d.flow;
+      symbols_[d.symbol] = {Operation::Variable, static_cast<int>(flat_.variables.size())};
+      flat_.variables.push_back(v);
+      startValues_.push_back(d.options.start);
+      ++count.variables;
+      if (d.flow) ++count.connectorFlows;
+    }
+    for (const auto& d : c.parameters()) {
+      FlatParameter p;
+      p.name = c.prefix() + d.name;
+      p.component = c.path();
+      p.unit = d.options.unit;
+      p.description = d.options.description;
+      p.min = d.options.min;
+      p.max = d.options.max;
+      symbols_[d.symbol] = {Operation::Parameter, static_cast<int>(flat_.parameters.size())};
+      flat_.parameters.push_back(p);
+      parameterDefaults_.push_back(d.value);
+    }
+    count.equations = static_cast<int>(c.equations().size());
+    flat_.components.push_back(count);
+    for (const auto& child : c.children()) declare(*child);
+  }
+
+  std::optional<Expression> rewrite(const Expression& e) {
+    if (e.operation() == Operation::Symbol) {
+      auto found = symbols_.find(e.index());
+      if (found == symbols_.end())
+        throw ModelDefinitionError(
+            "an equation uses a variable that is not declared in this model (a symbol of another model instance?)");
+      return makeLeaf(found->second.kind, found->second.index);
+    }
+    if (e.operation() == Operation::Derivative) {
+      const Expression inner = (*substitution_)(e.argument(0));
+      if (inner.operation() == Operation::Variable) return flat_.variable(flat_.derivativeOf(static_cast<int>(inner.index())));
+      return timeDerivative(inner, [this](std::int64_t v) { return flat_.variable(flat_.derivativeOf(static_cast<int>(v))); });
+    }
+    return std::nullopt;
+  }
+
+  void equations(const Component& c, Substitution& substitution) {
+    for (const auto& d : c.equations()) {
+      FlatEquation e;
+      e.residual = substitution(d.equation.lhs) - substitution(d.equation.rhs);
+      e.component = c.path();
+      const std::string text = flat_.text(substitution(d.equation.lhs)) + " = " + flat_.text(substitution(d.equation.rhs));
+      e.description = d.description.empty() ? text : d.description + ": " + text;
+      flat_.equations.push_back(e);
+    }
+    for (const auto& child : c.children()) equations(*child, substitution);
+  }
+
+  Expression member(const Connector& k, std::size_t i) {
+    return (*substitution_)(k.members()[i].symbol);
+  }
+
+  // Connection sets per component, union-find over (connector, outside?) elements.
+  void connections(const Component& c) {
+    std::map<std::pair<const Connector*, bool>, int> element;
+    std::vector<std::pair<const Connector*, bool>> elements;
+    auto id = [&](const Connector* k) {
+      const std::pair<const Connector*, bool> key{k, &k->owner() == &c};
+      auto [it, inserted] = element.emplace(key, static_cast<int>(elements.size()));
+      if (inserted) elements.push_back(key);
+      return it->second;
+    };
+    std::vector<int> parent;
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const auto& k : c.connections()) {
+      id(k.a);
+      id(k.b);
+    }
+    parent.resize(elements.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    for (const auto& k : c.connections()) {
+      const int a = find(id(k.a)), b = find(id(k.b));
+      if (a != b) parent[a] = b;
+    }
+    std::map<int, std::vector<int>> sets;
+    for (std::size_t i = 0; i < elements.size(); ++i) sets[find(static_cast<int>(i))].push_back(static_cast<int>(i));
+    for (const auto& [rootElement, members] : sets) {
+      (void)rootElement;
+      std::string names;
+      for (int m : members) names += (names.empty() ? "" : ", ") + elements[m].first->path();
+      const Connector& first = *elements[members.front()].first;
+      for (std::size_t i = 0; i < first.members().size(); ++i) {
+        const auto& memberInfo = first.members()[i];
+        if (memberInfo.flow) {
+          Expression sum = constant(0.0);
+          for (int m : members) {
+            const Expression f = member(*elements[m].first, i);
+            sum = elements[m].second ? sum - f : sum + f;
+          }
+          addConnectionEquation(c, sum, "connect{" + names + "}: sum of " + memberInfo.name + " = 0");
+        } else {
+          const Expression p0 = member(first, i);
+          for (std::size_t j = 1; j < members.size(); ++j) {
+            const Connector& other = *elements[members[j]].first;
+            addConnectionEquation(c, member(other, i) - p0,
+                                  "connect{" + names + "}: " + other.path() + "." + memberInfo.name + " = " + first.path() + "." + memberInfo.name);
+          }
+        }
+      }
+    }
+    for (const auto& child : c.children()) {
+      for (const auto& k : child->connectors()) {
+        if (element.count({k.get(), false})) continue;
+        for (std::size_t i = 0; i < k->members().size(); ++i)
+          if (k->members()[i].flow)
+            addConnectionEquation(*child, member(*k, i), "unconnected flow " + k->path() + "." + k->members()[i].name + " = 0");
+      }
+      connections(*child);
+    }
+    if (&c == &root_) {
+      // nothing outside the root connects its connectors: their flows are zero
+      for (const auto& k : c.connectors())
+        for (std::size_t i = 0; i < k->members().size(); ++i)
+          if (k->members()[i].flow)
+            addConnectionEquation(c, member(*k, i), "unconnected flow " + k->path() + "." + k->members()[i].name + " = 0");
+    }
+  }
+
+  void addConnectionEquation(const Component& c, const Expression& residual, std::string description) {
+    FlatEquation e;
+    e.residual = residual;
+    e.component = c.path();
+    e.description = std::move(description);
+    flat_.equations.push_back(e);
+  }
+
+  const Component& root_;
+  FlatSystem flat_;
+  std::unordered_map<std::int64_t, SymbolTarget> symbols_;
+  std::vector<Expression> parameterDefaults_;
+  std::vector<std::optional<Expression>> startValues_;
+  Substitution* substitution_ = nullptr;
+};
+
+}  // namespace
+
+FlatSystem flatten(const Component& root) { return Flattener(root).run(); }
+
+}  // namespace acausim

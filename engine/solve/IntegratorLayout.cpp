@@ -1,0 +1,116 @@
+#include "engine/solve/IntegratorLayout.h"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include "engine/model/ModelError.h"
+
+namespace acausim {
+
+namespace {
+
+structure::JacobianEntry entryLookup(const CompiledModel& model, const std::vector<double>& values) {
+  auto table = std::make_shared<std::unordered_map<long long, double>>();
+  for (std::size_t k = 0; k < model.jacobian.size(); ++k)
+    (*table)[static_cast<long long>(model.jacobian[k].equation) * model.variableCount() + model.jacobian[k].variable] = values[k];
+  const long long n = model.variableCount();
+  return [table, n](int e, int v) {
+    auto found = table->find(static_cast<long long>(e) * n + v);
+    return found == table->end() ? 0.0 : found->second;
+  };
+}
+
+std::vector<structure::StateSelect> priorities(const CompiledModel& model) {
+  std::vector<structure::StateSelect> p(model.variableCount());
+  for (int v = 0; v < model.variableCount(); ++v)
+    p[v] = static_cast<structure::StateSelect>(static_cast<int>(model.system.variables[v].stateSelect));
+  return p;
+}
+
+}  // namespace
+
+structure::DummySelection selectStates(const CompiledModel& model, const std::vector<double>& jacobianValues) {
+  return structure::selectDummyDerivatives(model.structure, model.matching, entryLookup(model, jacobianValues), priorities(model));
+}
+
+std::vector<double> stateSelectionQuality(const CompiledModel& model, const structure::DummySelection& selection,
+                                          const std::vector<double>& jacobianValues) {
+  return structure::selectionQuality(model.structure, selection, entryLookup(model, jacobianValues), priorities(model));
+}
+
+IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::DummySelection selection) {
+  IntegratorLayout layout;
+  const int n = model.variableCount();
+  const auto& s = model.structure;
+  auto differential = [&](int v) { return v >= 0 && v < static_cast<int>(selection.isDifferential.size()) && selection.isDifferential[v]; };
+  std::vector<int> unknownOf(n, -1);
+  for (int v = 0; v < n; ++v) {
+    const int anti = s.variableAntiderivative[v];
+    if (anti >= 0 && differential(anti)) continue;  // this is y' of its antiderivative
+    if (!model.variableOccurs[v] && !differential(v)) continue;
+    unknownOf[v] = static_cast<int>(layout.unknownVariable.size());
+    layout.unknownVariable.push_back(v);
+    layout.unknownDerivative.push_back(differential(v) ? s.variableDerivative[v] : -1);
+  }
+  layout.size = static_cast<int>(layout.unknownVariable.size());
+  const int equations = static_cast<int>(model.system.equations.size());
+  int differentials = 0;
+  for (int d : layout.unknownDerivative) differentials += d >= 0 ? 1 : 0;
+  layout.differentialCount = {differentials};
+  if (layout.size != equations || selection.singular) {
+    std::ostringstream m;
+    m << "state selection failed: " << equations << " equations for " << layout.size
+      << " integrator unknowns after choosing dummy derivatives";
+    if (selection.singular) {
+      m << "; no nonsingular choice of states exists for the constraints:";
+      for (int e : selection.singularEquations) m << "\n  " << model.system.equations[e].description;
+    }
+    throw StructurallySingularError(m.str());
+  }
+  // Column (integrator unknown) and factor of each Jacobian entry.
+  std::vector<std::pair<int, int>> columnRow;  // (column, row)
+  std::vector<int> entryColumn(model.jacobian.size(), -1);
+  layout.entryThroughDerivative.assign(model.jacobian.size(), 0);
+  for (std::size_t k = 0; k < model.jacobian.size(); ++k) {
+    const int v = model.jacobian[k].variable;
+    int column = unknownOf[v];
+    if (column < 0) {
+      const int anti = s.variableAntiderivative[v];
+      if (anti >= 0 && differential(anti)) {
+        column = unknownOf[anti];
+        layout.entryThroughDerivative[k] = 1;
+      }
+    }
+    if (column < 0) throw std::logic_error("makeIntegratorLayout: Jacobian entry of a variable outside the layout");
+    entryColumn[k] = column;
+    columnRow.push_back({column, model.jacobian[k].equation});
+  }
+  std::sort(columnRow.begin(), columnRow.end());
+  columnRow.erase(std::unique(columnRow.begin(), columnRow.end()), columnRow.end());
+  layout.columnStart.assign(layout.size + 1, 0);
+  for (const auto& [c, r] : columnRow) {
+    ++layout.columnStart[c + 1];
+    layout.rowIndex.push_back(r);
+  }
+  for (int c = 0; c < layout.size; ++c) layout.columnStart[c + 1] += layout.columnStart[c];
+  layout.entryPosition.assign(model.jacobian.size(), -1);
+  for (std::size_t k = 0; k < model.jacobian.size(); ++k) {
+    const int c = entryColumn[k];
+    const auto begin = layout.rowIndex.begin() + layout.columnStart[c];
+    const auto end = layout.rowIndex.begin() + layout.columnStart[c + 1];
+    layout.entryPosition[k] = static_cast<int>(std::lower_bound(begin, end, model.jacobian[k].equation) - layout.rowIndex.begin());
+  }
+  layout.selection = std::move(selection);
+  return layout;
+}
+
+std::vector<std::string> stateNames(const CompiledModel& model, const IntegratorLayout& layout) {
+  std::vector<std::string> names;
+  for (int i = 0; i < layout.size; ++i)
+    if (layout.unknownDerivative[i] >= 0) names.push_back(model.system.variables[layout.unknownVariable[i]].name);
+  return names;
+}
+
+}  // namespace acausim

@@ -1,0 +1,48 @@
+#pragma once
+// How one state selection maps the augmented system onto the integrator's F(t, y, y') = 0.
+//
+// After dummy-derivative selection a variable z whose derivative der(z) is not dummy is a
+// differential unknown: z is y[i] and der(z) is read from y'[i]. Every other variable that
+// occurs (algebraic unknowns, dummy derivatives) is an algebraic y[i] with no y'. The
+// equations stay the same for every selection; only this mapping and the sparsity pattern
+// of dF/dy + cj dF/dy' change, so a re-selection during the run is a new layout, never a
+// new compile.
+
+#include <vector>
+
+#include "engine/compile/CompiledModel.h"
+#include "engine/structure/DummyDerivatives.h"
+
+namespace acausim {
+
+struct IntegratorLayout {
+  structure::DummySelection selection;
+  int size = 0;                          // integrator unknowns (= equations)
+  std::vector<int> unknownVariable;      // y[i] is this augmented variable
+  std::vector<int> unknownDerivative;    // y'[i] is this augmented variable, or -1 (algebraic)
+  std::vector<int> differentialCount;    // number of differential unknowns (in [0])
+  // CSC pattern of dF/dy + cj*dF/dy' (rows sorted within each column)
+  std::vector<int> columnStart;          // size + 1
+  std::vector<int> rowIndex;             // nonzeros
+  // for each symbolic Jacobian entry of the model: its position in the CSC values and
+  // whether it enters through y' (multiplied by cj)
+  std::vector<int> entryPosition;
+  std::vector<char> entryThroughDerivative;
+  int nonzeros() const { return static_cast<int>(rowIndex.size()); }
+};
+
+/// Throws StructurallySingularError if the selection does not give a square system.
+IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::DummySelection selection);
+
+/// Runs the dummy-derivative selection at the point whose Jacobian values are given
+/// (one value per model.jacobian entry).
+structure::DummySelection selectStates(const CompiledModel& model, const std::vector<double>& jacobianValues);
+
+/// Quality of an existing selection at a new point (see structure::selectionQuality).
+std::vector<double> stateSelectionQuality(const CompiledModel& model, const structure::DummySelection& selection,
+                                          const std::vector<double>& jacobianValues);
+
+/// Names of the integrator's differential unknowns ("states"), for describe and logs.
+std::vector<std::string> stateNames(const CompiledModel& model, const IntegratorLayout& layout);
+
+}  // namespace acausim

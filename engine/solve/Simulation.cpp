@@ -1,0 +1,471 @@
+#include "engine/solve/Simulation.h"
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "engine/model/ModelError.h"
+#include "engine/solve/Initialization.h"
+#include "engine/solve/IntegratorLayout.h"
+
+namespace acausim {
+
+namespace {
+
+// One place for SUNDIALS return codes: a failing call names itself (SUNDIALS examples'
+// check_retval, as an exception).
+void check(int flag, const char* call) {
+  if (flag < 0) throw SimulationError(std::string("SUNDIALS call ") + call + " failed: " + IDAGetReturnFlagName(flag));
+}
+template <class T>
+T* checkPointer(T* p, const char* call) {
+  if (!p) throw SimulationError(std::string("SUNDIALS call ") + call + " returned no object (out of memory?)");
+  return p;
+}
+
+// Greedy column colouring of a CSC pattern: columns of one colour share no row, so one
+// residual evaluation gives all their finite-difference columns (Curtis, Powell & Reid 1974).
+std::vector<std::vector<int>> colourColumns(const IntegratorLayout& layout, int rows) {
+  std::vector<std::vector<int>> colours;
+  std::vector<std::vector<char>> rowUsed;
+  for (int c = 0; c < layout.size; ++c) {
+    int chosen = -1;
+    for (std::size_t k = 0; k < colours.size() && chosen < 0; ++k) {
+      bool free = true;
+      for (int p = layout.columnStart[c]; p < layout.columnStart[c + 1] && free; ++p) free = !rowUsed[k][layout.rowIndex[p]];
+      if (free) chosen = static_cast<int>(k);
+    }
+    if (chosen < 0) {
+      colours.emplace_back();
+      rowUsed.emplace_back(rows, 0);
+      chosen = static_cast<int>(colours.size()) - 1;
+    }
+    colours[chosen].push_back(c);
+    for (int p = layout.columnStart[c]; p < layout.columnStart[c + 1]; ++p) rowUsed[chosen][layout.rowIndex[p]] = 1;
+  }
+  return colours;
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<double> parameters;
+  SimulationOptions options;
+
+  // scratch: one work array per tape
+  std::vector<double> residualWork, jacobianWork, outputWork;
+  std::vector<double> jacobianValues, outputValues, fdResidual, fdY, fdYp;
+  IntegratorLayout layout;
+  std::vector<std::vector<int>> colours;
+
+  // SUNDIALS objects of the current integrator session
+  SUNContext context = nullptr;
+  void* ida = nullptr;
+  N_Vector y = nullptr, yp = nullptr, id = nullptr, atol = nullptr, scratchY = nullptr, scratchYp = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linearSolver = nullptr;
+
+  // failure bookkeeping (C callbacks must not throw)
+  int nonFiniteEquation = -1;
+  double nonFiniteTime = 0;
+  std::string callbackError;
+  std::string idaMessage;
+  long residualEvaluationsFD = 0;
+  SolverStatistics accumulated;  // from earlier integrator sessions (before re-selections)
+
+  ~Impl() { freeIntegrator(); }
+
+  void freeIntegrator() {
+    if (ida) IDAFree(&ida);
+    if (linearSolver) SUNLinSolFree(linearSolver);
+    if (matrix) SUNMatDestroy(matrix);
+    for (N_Vector* v : {&y, &yp, &id, &atol, &scratchY, &scratchYp})
+      if (*v) {
+        N_VDestroy(*v);
+        *v = nullptr;
+      }
+    linearSolver = nullptr;
+    matrix = nullptr;
+    if (context) SUNContext_Free(&context);
+    context = nullptr;
+  }
+
+  void setCommonInputs(std::vector<double>& w, double t) const {
+    for (int p = 0; p < model->parameterCount(); ++p) w[model->parameterSlot(p)] = parameters[p];
+    w[model->timeSlot()] = t;
+  }
+
+  void scatter(std::vector<double>& w, double t, const double* yy, const double* yyp) const {
+    for (int i = 0; i < layout.size; ++i) {
+      w[layout.unknownVariable[i]] = yy[i];
+      if (layout.unknownDerivative[i] >= 0) w[layout.unknownDerivative[i]] = yyp[i];
+    }
+    w[model->timeSlot()] = t;
+  }
+
+  // Copies all augmented variable values from one work array to another (same input layout).
+  void copyVariables(const std::vector<double>& from, std::vector<double>& to) const {
+    std::copy(from.begin(), from.begin() + model->variableCount(), to.begin());
+  }
+
+  int residual(double t, const double* yy, const double* yyp, double* r) {
+    scatter(residualWork, t, yy, yyp);
+    model->residualTape.evaluate(residualWork.data());
+    model->residualTape.gatherOutputs(residualWork.data(), r);
+    for (int e = 0; e < layout.size; ++e)
+      if (!std::isfinite(r[e])) {
+        nonFiniteEquation = e;
+        nonFiniteTime = t;
+        return 1;  // recoverable: IDA retries with a smaller step
+      }
+    return 0;
+  }
+
+  void symbolicJacobian(double t, double cj, const double* yy, const double* yyp, SUNMatrix J) {
+    scatter(jacobianWork, t, yy, yyp);
+    model->jacobianTape.evaluate(jacobianWork.data());
+    model->jacobianTape.gatherOutputs(jacobianWork.data(), jacobianValues.data());
+    if (options.linearSolver == LinearSolverKind::Klu) {
+      sunindextype* starts = SUNSparseMatrix_IndexPointers(J);
+      sunindextype* rows = SUNSparseMatrix_IndexValues(J);
+      double* data = SUNSparseMatrix_Data(J);
+      for (int c = 0; c <= layout.size; ++c) starts[c] = layout.columnStart[c];
+      for (int k = 0; k < layout.nonzeros(); ++k) {
+        rows[k] = layout.rowIndex[k];
+        data[k] = 0.0;
+      }
+      for (std::size_t k = 0; k < jacobianValues.size(); ++k)
+        data[layout.entryPosition[k]] += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
+    } else {
+      SUNMatZero(J);
+      for (std::size_t k = 0; k < jacobianValues.size(); ++k) {
+        const int p = layout.entryPosition[k];
+        const int column = static_cast<int>(std::upper_bound(layout.columnStart.begin(), layout.columnStart.end(), p) - layout.columnStart.begin()) - 1;
+        SM_ELEMENT_D(J, layout.rowIndex[p], column) += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
+      }
+    }
+  }
+
+  // Coloured forward differences of F(t, y + h e_j, y' + cj h e_j): column j of dF/dy + cj dF/dy'.
+  int finiteDifferenceJacobian(double t, double cj, const double* yy, const double* yyp, const double* r0, SUNMatrix J) {
+    const int n = layout.size;
+    fdY.assign(yy, yy + n);
+    fdYp.assign(yyp, yyp + n);
+    fdResidual.resize(n);
+    std::vector<double> step(n);
+    const double root = std::sqrt(2.2e-16);
+    if (options.linearSolver == LinearSolverKind::Klu) {
+      sunindextype* starts = SUNSparseMatrix_IndexPointers(J);
+      sunindextype* rows = SUNSparseMatrix_IndexValues(J);
+      for (int c = 0; c <= n; ++c) starts[c] = layout.columnStart[c];
+      for (int k = 0; k < layout.nonzeros(); ++k) rows[k] = layout.rowIndex[k];
+    } else {
+      SUNMatZero(J);
+    }
+    for (const auto& colour : colours) {
+      for (int j : colour) {
+        const double nominal = model->system.variables[layout.unknownVariable[j]].nominal;
+        step[j] = root * std::max({std::fabs(yy[j]), std::fabs(nominal), 1e-8});
+        fdY[j] = yy[j] + step[j];
+        fdYp[j] = yyp[j] + cj * step[j];
+      }
+      const int flag = residual(t, fdY.data(), fdYp.data(), fdResidual.data());
+      ++residualEvaluationsFD;
+      if (flag != 0) return flag;
+      for (int j : colour) {
+        for (int p = layout.columnStart[j]; p < layout.columnStart[j + 1]; ++p) {
+          const int row = layout.rowIndex[p];
+          const double value = (fdResidual[row] - r0[row]) / step[j];
+          if (options.linearSolver == LinearSolverKind::Klu) SUNSparseMatrix_Data(J)[p] = value;
+          else SM_ELEMENT_D(J, row, j) = value;
+        }
+        fdY[j] = yy[j];
+        fdYp[j] = yyp[j];
+      }
+    }
+    return 0;
+  }
+
+  static int residualCallback(sunrealtype t, N_Vector yy, N_Vector yyp, N_Vector rr, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      return self->residual(t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), N_VGetArrayPointer(rr));
+    } catch (const std::exception& e) {
+      self->callbackError = e.what();
+      return -1;
+    }
+  }
+
+  static int jacobianCallback(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yyp, N_Vector rr, SUNMatrix J, void* user,
+                              N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      if (self->options.jacobian == JacobianKind::FiniteDifference)
+        return self->finiteDifferenceJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), N_VGetArrayPointer(rr), J);
+      self->symbolicJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
+      return 0;
+    } catch (const std::exception& e) {
+      self->callbackError = e.what();
+      return -1;
+    }
+  }
+
+  static void errorHandler(int, const char* module, const char* function, char* message, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->idaMessage = std::string(module) + "/" + function + ": " + message;
+  }
+
+  // Starts an integrator session at time t from the augmented values in residualWork.
+  void startIntegrator(double t) {
+    freeIntegrator();
+    const int n = layout.size;
+    check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+    y = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    yp = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    id = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    atol = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    scratchY = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    scratchYp = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    double* yy = N_VGetArrayPointer(y);
+    double* yyp = N_VGetArrayPointer(yp);
+    double* ids = N_VGetArrayPointer(id);
+    double* tolerances = N_VGetArrayPointer(atol);
+    for (int i = 0; i < n; ++i) {
+      const int v = layout.unknownVariable[i];
+      yy[i] = residualWork[v];
+      yyp[i] = layout.unknownDerivative[i] >= 0 ? residualWork[layout.unknownDerivative[i]] : 0.0;
+      ids[i] = layout.unknownDerivative[i] >= 0 ? 1.0 : 0.0;
+      tolerances[i] = options.absoluteTolerance * std::max(std::fabs(model->system.variables[v].nominal), 1e-12);
+    }
+    ida = checkPointer(IDACreate(context), "IDACreate");
+    check(IDASetErrHandlerFn(ida, &Impl::errorHandler, this), "IDASetErrHandlerFn");
+    check(IDAInit(ida, &Impl::residualCallback, t, y, yp), "IDAInit");
+    check(IDASVtolerances(ida, options.relativeTolerance, atol), "IDASVtolerances");
+    check(IDASetUserData(ida, this), "IDASetUserData");
+    check(IDASetId(ida, id), "IDASetId");
+    check(IDASetSuppressAlg(ida, SUNTRUE), "IDASetSuppressAlg");
+    check(IDASetStopTime(ida, options.endTime), "IDASetStopTime");
+    check(IDASetMaxNumSteps(ida, 100000), "IDASetMaxNumSteps");
+    if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");
+    if (options.linearSolver == LinearSolverKind::Klu) {
+      matrix = checkPointer(SUNSparseMatrix(n, n, std::max(layout.nonzeros(), 1), CSC_MAT, context), "SUNSparseMatrix");
+      linearSolver = checkPointer(SUNLinSol_KLU(y, matrix, context), "SUNLinSol_KLU");
+    } else {
+      matrix = checkPointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix");
+      linearSolver = checkPointer(SUNLinSol_Dense(y, matrix, context), "SUNLinSol_Dense");
+    }
+    check(IDASetLinearSolver(ida, linearSolver, matrix), "IDASetLinearSolver");
+    check(IDASetJacFn(ida, &Impl::jacobianCallback), "IDASetJacFn");
+    colours = colourColumns(layout, n);
+  }
+
+  void harvestStatistics(SolverStatistics& s) const {
+    long value = 0;
+    s = accumulated;
+    if (!ida) return;
+    IDAGetNumSteps(ida, &value), s.steps += value;
+    IDAGetNumResEvals(ida, &value), s.residualEvaluations += value;
+    IDAGetNumJacEvals(ida, &value), s.jacobianEvaluations += value;
+    IDAGetNumNonlinSolvIters(ida, &value), s.nonlinearIterations += value;
+    IDAGetNumErrTestFails(ida, &value), s.errorTestFailures += value;
+    IDAGetNumNonlinSolvConvFails(ida, &value), s.convergenceFailures += value;
+    IDAGetNumLinSolvSetups(ida, &value), s.linearSolverSetups += value;
+    IDAGetNumLinResEvals(ida, &value), s.residualEvaluations += value;
+    double h = 0;
+    IDAGetLastStep(ida, &h);
+    s.lastStepSize = h;
+  }
+
+  // Output row at time t from the integrator's interpolant.
+  void emitRow(double t, ResultSink& sink, bool interpolate = true) {
+    setCommonInputs(outputWork, t);
+    copyVariables(residualWork, outputWork);
+    if (interpolate) {
+      check(IDAGetDky(ida, t, 0, scratchY), "IDAGetDky");
+      check(IDAGetDky(ida, t, 1, scratchYp), "IDAGetDky");
+      scatter(outputWork, t, N_VGetArrayPointer(scratchY), N_VGetArrayPointer(scratchYp));
+    }
+    model->outputTape.evaluate(outputWork.data());
+    model->outputTape.gatherOutputs(outputWork.data(), outputValues.data());
+    for (std::size_t k = 0; k < outputValues.size(); ++k)
+      if (!std::isfinite(outputValues[k]))
+        throw SimulationError("the output '" + model->outputs[k].name + "' is not a finite number at t = " + std::to_string(t));
+    sink.row(t, outputValues);
+    if (options.progress) options.progress(t);
+  }
+
+  std::string failureMessage(int flag, double t) {
+    std::ostringstream m;
+    m.precision(8);
+    double h = 0, hLast = 0;
+    IDAGetCurrentStep(ida, &h);
+    IDAGetLastStep(ida, &hLast);
+    m << "the integrator failed at t = " << t << " (" << IDAGetReturnFlagName(flag) << "), last step size " << hLast
+      << ", attempted step " << h << ".";
+    if (nonFiniteEquation >= 0) {
+      const FlatEquation& e = model->system.equations[nonFiniteEquation];
+      m << "\nThe residual of an equation in '" << (e.component.empty() ? "(model)" : e.component)
+        << "' was not a number (NaN or infinite) at t = " << nonFiniteTime << ": " << e.description;
+    }
+    if (!callbackError.empty()) m << "\n" << callbackError;
+    // Worst equation at the last accepted point, and the variable with the largest weighted error.
+    std::vector<double> r(layout.size);
+    const double* yy = N_VGetArrayPointer(y);
+    const double* yyp = N_VGetArrayPointer(yp);
+    residual(t, yy, yyp, r.data());
+    int worst = 0;
+    for (int e = 1; e < layout.size; ++e)
+      if (!(std::fabs(r[e]) <= std::fabs(r[worst]))) worst = e;
+    if (layout.size > 0) {
+      const FlatEquation& e = model->system.equations[worst];
+      m << "\nLargest residual " << r[worst] << " in '" << (e.component.empty() ? "(model)" : e.component) << "': " << e.description;
+    }
+    N_Vector errors = N_VClone(y), weights = N_VClone(y);
+    if (IDAGetEstLocalErrors(ida, errors) == IDA_SUCCESS && IDAGetErrWeights(ida, weights) == IDA_SUCCESS) {
+      const double* ee = N_VGetArrayPointer(errors);
+      const double* ww = N_VGetArrayPointer(weights);
+      int worstVariable = 0;
+      for (int i = 1; i < layout.size; ++i)
+        if (std::fabs(ee[i] * ww[i]) > std::fabs(ee[worstVariable] * ww[worstVariable])) worstVariable = i;
+      if (layout.size > 0)
+        m << "\nLargest weighted local error in '" << model->system.variables[layout.unknownVariable[worstVariable]].name << "'";
+    }
+    N_VDestroy(errors);
+    N_VDestroy(weights);
+    if (!idaMessage.empty()) m << "\nIDA: " << idaMessage;
+    m << "\nResults up to t = " << t << " were kept.";
+    return m.str();
+  }
+
+  // Jacobian values of all entries at the point held in residualWork's variables.
+  void jacobianAtCurrentPoint(double t) {
+    copyVariables(residualWork, jacobianWork);
+    setCommonInputs(jacobianWork, t);
+    model->jacobianTape.evaluate(jacobianWork.data());
+    model->jacobianTape.gatherOutputs(jacobianWork.data(), jacobianValues.data());
+  }
+};
+
+Simulation::Simulation(std::shared_ptr<const CompiledModel> model, const ParameterValues& parameters) : impl_(std::make_unique<Impl>()) {
+  impl_->model = std::move(model);
+  impl_->parameters = parameters.evaluate();
+}
+
+Simulation::~Simulation() = default;
+
+const CompiledModel& Simulation::model() const { return *impl_->model; }
+const std::vector<double>& Simulation::parameterValues() const { return impl_->parameters; }
+
+SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& sink) {
+  Impl& s = *impl_;
+  const CompiledModel& model = *s.model;
+  const auto wallStart = std::chrono::steady_clock::now();
+  if (!(options.endTime >= options.startTime) || !(options.outputInterval > 0) || !(options.relativeTolerance > 0) ||
+      !(options.absoluteTolerance > 0))
+    throw ParameterError("simulation options: need end time >= start time, and positive output interval and tolerances");
+  s.options = options;
+  s.accumulated = {};
+  SimulationReport report;
+  sink.begin(model.outputs);
+  struct EndGuard {
+    ResultSink& sink;
+    ~EndGuard() { sink.end(); }
+  } guard{sink};
+
+  model.residualTape.initializeWork(s.residualWork);
+  model.jacobianTape.initializeWork(s.jacobianWork);
+  model.outputTape.initializeWork(s.outputWork);
+  s.jacobianValues.assign(model.jacobian.size(), 0.0);
+  s.outputValues.assign(model.outputs.size(), 0.0);
+  s.setCommonInputs(s.residualWork, options.startTime);
+
+  const InitializationResult init = initializeConsistently(model, s.parameters, options.startTime);
+  std::copy(init.values.begin(), init.values.end(), s.residualWork.begin());
+  s.jacobianAtCurrentPoint(options.startTime);
+  s.layout = makeIntegratorLayout(model, selectStates(model, s.jacobianValues));
+  report.initialStates = stateNames(model, s.layout);
+  const bool checkSelection = options.dynamicStateSelection && !s.layout.selection.levels.empty();
+  if (s.layout.size > 0) s.startIntegrator(options.startTime);
+
+  double t = options.startTime;
+  long outputIndex = 0;
+  bool finishedWithoutIntegrator = false;
+  auto outputTime = [&](long k) { return std::min(options.startTime + static_cast<double>(k) * options.outputInterval, options.endTime); };
+  s.emitRow(t, sink, false);  // the consistent initial point itself
+  ++outputIndex;
+  if (s.layout.size == 0) {
+    // Nothing to integrate (every unknown was an alias of a parameter expression or time):
+    // the outputs are explicit functions of time.
+    for (; outputIndex >= 0; ++outputIndex) {
+      const double to = outputTime(outputIndex);
+      s.emitRow(to, sink, false);
+      if (to >= options.endTime) break;
+    }
+    finishedWithoutIntegrator = true;
+    t = options.endTime;
+  }
+  long steps = 0;
+  bool finished = options.endTime <= options.startTime || finishedWithoutIntegrator;
+  while (!finished) {
+    double tReached = t;
+    const int flag = IDASolve(s.ida, options.endTime, &tReached, s.y, s.yp, IDA_ONE_STEP);
+    if (flag < 0) {
+      const std::string message = s.failureMessage(flag, tReached);
+      s.harvestStatistics(report.statistics);
+      throw SimulationError(message);
+    }
+    if (++steps > options.maxSteps)
+      throw SimulationError("the run exceeded " + std::to_string(options.maxSteps) + " integrator steps at t = " + std::to_string(tReached));
+    t = tReached;
+    while (outputIndex >= 0 && outputTime(outputIndex) <= t + 1e-12 * std::max(1.0, std::fabs(t))) {
+      const double to = outputTime(outputIndex);
+      s.emitRow(std::min(to, t), sink);
+      if (to >= options.endTime) {
+        outputIndex = -1;
+        break;
+      }
+      ++outputIndex;
+    }
+    if (flag == IDA_TSTOP_RETURN || t >= options.endTime) finished = true;
+    if (finished) break;
+    if (checkSelection) {
+      s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));
+      s.jacobianAtCurrentPoint(t);
+      const std::vector<double> quality = stateSelectionQuality(model, s.layout.selection, s.jacobianValues);
+      bool degenerate = false;
+      for (double q : quality) degenerate = degenerate || q < options.reselectionThreshold;
+      if (degenerate) {
+        structure::DummySelection fresh = selectStates(model, s.jacobianValues);
+        if (fresh.isDifferential != s.layout.selection.isDifferential) {
+          SolverStatistics sofar;
+          s.harvestStatistics(sofar);
+          s.accumulated = sofar;
+          s.layout = makeIntegratorLayout(model, std::move(fresh));
+          s.startIntegrator(t);
+          report.reselections.push_back({t, stateNames(model, s.layout)});
+          ++s.accumulated.stateReselections;
+        }
+      }
+    }
+  }
+  s.harvestStatistics(report.statistics);
+  report.statistics.residualEvaluations += s.residualEvaluationsFD;
+  report.statistics.initializationIterations = init.iterations;
+  report.statistics.jacobianNonzeros = s.layout.nonzeros();
+  report.statistics.integratorUnknowns = s.layout.size;
+  report.statistics.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  report.endTime = t;
+  return report;
+}
+
+}  // namespace acausim

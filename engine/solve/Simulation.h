@@ -1,0 +1,93 @@
+#pragma once
+// The state side of a model (Drake's Context, Pinocchio's Data): parameter values, the
+// current state selection, the integrator's memory and scratch space. A Simulation reads
+// its CompiledModel and never changes it, so many simulations of one model can run at
+// once on different threads.
+//
+// The run: consistent initialization (solve/Initialization.h) -> dummy-derivative state
+// selection at the initial point -> IDA (SUNDIALS) with KLU (or dense LAPACK-free dense)
+// on dF/dy + cj dF/dy' from the symbolic Jacobian tape (or coloured finite differences)
+// -> after every step, a check that the chosen states still have a well-conditioned
+// constraint Jacobian, and a re-selection with a fresh integrator start where they do
+// not (dynamic state selection, as OpenModelica does for kinematic loops).
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/compile/CompiledModel.h"
+#include "engine/solve/ParameterValues.h"
+#include "engine/solve/ResultSink.h"
+
+namespace acausim {
+
+enum class LinearSolverKind { Klu, Dense };
+enum class JacobianKind { Symbolic, FiniteDifference };
+
+struct SimulationOptions {
+  double startTime = 0.0;       // s
+  double endTime = 1.0;         // s
+  double outputInterval = 0.01; // s; rows at startTime + k*outputInterval and at endTime
+  double relativeTolerance = 1e-6;
+  double absoluteTolerance = 1e-8;  // scaled by each variable's nominal value
+  LinearSolverKind linearSolver = LinearSolverKind::Klu;
+  JacobianKind jacobian = JacobianKind::Symbolic;
+  double maxStepSize = 0.0;     // s; 0 = no limit
+  long maxSteps = 50'000'000;   // integrator steps over the whole run
+  bool dynamicStateSelection = true;
+  double reselectionThreshold = 0.1;  // re-select when a level's quality falls below this
+  /// Called after each output row with the simulated time (for progress displays).
+  std::function<void(double time)> progress;
+};
+
+struct SolverStatistics {
+  long steps = 0;
+  long residualEvaluations = 0;      // by the integrator, incl. finite differences
+  long jacobianEvaluations = 0;
+  long nonlinearIterations = 0;
+  long errorTestFailures = 0;
+  long convergenceFailures = 0;
+  long linearSolverSetups = 0;
+  int stateReselections = 0;
+  int initializationIterations = 0;
+  int jacobianNonzeros = 0;          // of the integrator's iteration matrix
+  int integratorUnknowns = 0;
+  double lastStepSize = 0.0;
+  double wallSeconds = 0.0;
+};
+
+struct StateReselection {
+  double time;
+  std::vector<std::string> states;  // the new states
+};
+
+struct SimulationReport {
+  SolverStatistics statistics;
+  std::vector<std::string> initialStates;
+  std::vector<StateReselection> reselections;
+  double endTime = 0.0;
+};
+
+class Simulation {
+ public:
+  Simulation(std::shared_ptr<const CompiledModel> model, const ParameterValues& parameters);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Runs from options.startTime to options.endTime, streaming rows into `sink`. Throws
+  /// InitializationError or SimulationError; rows produced before a failure stay in the
+  /// sink, whose end() is called in every case.
+  SimulationReport run(const SimulationOptions& options, ResultSink& sink);
+
+  const CompiledModel& model() const;
+  const std::vector<double>& parameterValues() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace acausim
