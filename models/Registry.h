@@ -56,5 +56,7 @@ ModelDefinition resistorCurrentModel();
 ModelDefinition pendulumCartesianModel();
 ModelDefinition massSpringDamperModel();
 ModelDefinition massChainModel();
+ModelDefinition chainModel();
+ModelDefinition fourbarModel();
 
 }  // namespace acausim::models

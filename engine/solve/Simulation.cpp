@@ -304,14 +304,14 @@ struct Simulation::Impl {
     if (options.progress) options.progress(t);
   }
 
-  std::string failureMessage(int flag, double t) {
+  std::string failureMessage(int flag, double t, const std::string& reason = "") {
     std::ostringstream m;
     m.precision(8);
     double h = 0, hLast = 0;
     IDAGetCurrentStep(ida, &h);
     IDAGetLastStep(ida, &hLast);
-    m << "the integrator failed at t = " << t << " (" << IDAGetReturnFlagName(flag) << "), last step size " << hLast
-      << ", attempted step " << h << ".";
+    m << "the integrator failed at t = " << t << " (" << (reason.empty() ? IDAGetReturnFlagName(flag) : reason.c_str())
+      << "), last step size " << hLast << ", attempted step " << h << ".";
     if (nonFiniteEquation >= 0) {
       const FlatEquation& e = model->system.equations[nonFiniteEquation];
       m << "\nThe residual of an equation in '" << (e.component.empty() ? "(model)" : e.component)
@@ -415,6 +415,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     t = options.endTime;
   }
   long steps = 0;
+  int tinySteps = 0;
   bool finished = options.endTime <= options.startTime || finishedWithoutIntegrator;
   while (!finished) {
     double tReached = t;
@@ -426,6 +427,16 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     }
     if (++steps > options.maxSteps)
       throw SimulationError("the run exceeded " + std::to_string(options.maxSteps) + " integrator steps at t = " + std::to_string(tReached));
+    // Step-size collapse: IDA keeps taking steps that no longer advance time (a state that
+    // is about to become invalid, chattering): stop with a clear message instead of hanging.
+    if (tReached - t <= 1e-10 * std::max(1.0, std::fabs(t))) {
+      if (++tinySteps > 2000) {
+        const std::string message = s.failureMessage(0, tReached, "step size collapsed: 2000 consecutive steps shorter than 1e-10 s");
+        throw SimulationError(message);
+      }
+    } else {
+      tinySteps = 0;
+    }
     t = tReached;
     while (outputIndex >= 0 && outputTime(outputIndex) <= t + 1e-12 * std::max(1.0, std::fabs(t))) {
       const double to = outputTime(outputIndex);

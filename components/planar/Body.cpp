@@ -1,0 +1,54 @@
+#include "components/planar/Body.h"
+
+namespace acausim::components::planar {
+
+Body::Body(std::string name, double mass, double inertia, double gravity, BodyStart start) : Component(std::move(name)) {
+  frame_a = makeFrame(*this, "frame_a");
+  m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
+  I = parameter("I", inertia, {.unit = "kg.m2", .description = "moment of inertia about the centre of mass", .min = 0.0});
+  g = parameter("g", gravity, {.unit = "m/s2", .description = "gravity along -y"});
+  const bool p = start.fixedPosition, v = start.fixedVelocity;
+  const StateSelect ss = start.stateSelect;
+  x = variable("x", {.unit = "m", .start = start.x, .fixed = p, .stateSelect = ss});
+  y = variable("y", {.unit = "m", .start = start.y, .fixed = p, .stateSelect = ss});
+  phi = variable("phi", {.unit = "rad", .start = start.phi, .fixed = p, .stateSelect = ss});
+  vx = variable("vx", {.unit = "m/s", .start = start.vx, .fixed = v, .stateSelect = ss});
+  vy = variable("vy", {.unit = "m/s", .start = start.vy, .fixed = v, .stateSelect = ss});
+  w = variable("w", {.unit = "rad/s", .start = start.w, .fixed = v, .stateSelect = ss});
+  equation(frame_a.x == x, "position x");
+  equation(frame_a.y == y, "position y");
+  equation(frame_a.phi == phi, "orientation");
+  equation(der(x) == vx, "velocity x");
+  equation(der(y) == vy, "velocity y");
+  equation(der(phi) == w, "angular velocity");
+  equation(m * der(vx) == frame_a.fx, "Newton x");
+  equation(m * der(vy) == frame_a.fy - m * g, "Newton y");
+  equation(I * der(w) == frame_a.tau, "Euler");
+}
+
+Expression Body::kineticEnergy() const { return 0.5 * m * (vx * vx + vy * vy) + 0.5 * I * w * w; }
+Expression Body::potentialEnergy() const { return m * g * y; }
+
+PointMass::PointMass(std::string name, double mass, double gravity, BodyStart start) : Component(std::move(name)) {
+  frame_a = makeFrame(*this, "frame_a");
+  m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
+  g = parameter("g", gravity, {.unit = "m/s2", .description = "gravity along -y"});
+  const bool p = start.fixedPosition, v = start.fixedVelocity;
+  const StateSelect ss = start.stateSelect;
+  x = variable("x", {.unit = "m", .start = start.x, .fixed = p, .stateSelect = ss});
+  y = variable("y", {.unit = "m", .start = start.y, .fixed = p, .stateSelect = ss});
+  vx = variable("vx", {.unit = "m/s", .start = start.vx, .fixed = v, .stateSelect = ss});
+  vy = variable("vy", {.unit = "m/s", .start = start.vy, .fixed = v, .stateSelect = ss});
+  equation(frame_a.x == x, "position x");
+  equation(frame_a.y == y, "position y");
+  equation(der(x) == vx, "velocity x");
+  equation(der(y) == vy, "velocity y");
+  equation(m * der(vx) == frame_a.fx, "Newton x");
+  equation(m * der(vy) == frame_a.fy - m * g, "Newton y");
+  equation(frame_a.tau == 0.0, "no torque on a particle");
+}
+
+Expression PointMass::kineticEnergy() const { return 0.5 * m * (vx * vx + vy * vy); }
+Expression PointMass::potentialEnergy() const { return m * g * y; }
+
+}  // namespace acausim::components::planar

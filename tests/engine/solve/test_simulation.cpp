@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "components/electrical/Resistor.h"
+#include "components/electrical/Sources.h"
+#include "models/Registry.h"
+#include "engine/model/ModelError.h"
+#include "models/SeriesAnalysis.h"
+#include "tests/TestSupport.h"
+
+using namespace acausim;
+using namespace acausim::components;
+
+namespace {
+
+std::unique_ptr<Component> build(const std::string& name, const models::StructuralValues& s = {}) {
+  const auto* d = models::findModel(name);
+  return d->build(models::resolveStructural(*d, s));
+}
+
+SimulationOptions tight(double tEnd, double dt = 0.01, double tolerance = 1e-10) {
+  SimulationOptions o;
+  o.endTime = tEnd;
+  o.outputInterval = dt;
+  o.relativeTolerance = tolerance;
+  o.absoluteTolerance = tolerance;
+  return o;
+}
+
+}  // namespace
+
+// Issue 2 acceptance: after index reduction the constraint holds to 1e-6 over 10 s and the
+// period is within 1e-6 relative of 4 sqrt(L/g) K(sin(theta0/2)) at rtol = atol = 1e-10.
+TEST(Simulation, CartesianPendulumKeepsItsConstraintAndPeriod) {
+  const auto root = build("pendulum_cartesian");
+  const auto run = test_support::simulate(*root, tight(10.0));
+  const auto x = run.results.series("x"), y = run.results.series("y"), vx = run.results.series("vx");
+  double worst = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::fabs(std::hypot(x[i], y[i]) - 1.0));
+  EXPECT_LT(worst, 1e-6);
+  const auto crossings = models::upwardCrossings(run.results.times(), x, vx);
+  ASSERT_GE(crossings.size(), 4u);
+  const double period = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  const double exact = 4.0 * std::sqrt(1.0 / 9.81) * models::completeEllipticK(std::sin(0.5));
+  EXPECT_NEAR(period / exact, 1.0, 1e-6);
+  // the initial choice (y, since |x| > |y| at theta0 = 1) degenerates at the bottom: re-selected
+  EXPECT_GE(run.report.statistics.stateReselections, 1);
+  EXPECT_EQ(run.report.initialStates, (std::vector<std::string>{"y", "vy"}));
+}
+
+TEST(Simulation, PendulumWithoutDynamicStateSelectionFailsAtTheBottom) {
+  // With y kept as the state, x = +-sqrt(L^2 - y^2) has no derivative at the bottom: the
+  // integrator must fail (this is why dynamic state selection exists), with a message.
+  const auto root = build("pendulum_cartesian");
+  SimulationOptions o = tight(2.0, 0.01, 1e-8);
+  o.dynamicStateSelection = false;
+  ResultTable table;
+  auto model = compileModel(*root);
+  Simulation simulation(model, ParameterValues(model));
+  try {
+    simulation.run(o, table);
+    // If it survives, it must at least have lost accuracy; do not accept silence.
+    const auto x = table.series("x"), y = table.series("y");
+    double worst = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::fabs(std::hypot(x[i], y[i]) - 1.0));
+    ADD_FAILURE() << "expected a failure near the bottom; constraint error " << worst;
+  } catch (const SimulationError& e) {
+    EXPECT_GT(table.rows().size(), 10u);  // rows up to the failure are kept
+    EXPECT_LT(table.times().back(), 0.6);  // the first pass through the bottom is at T/4 = 0.535 s
+  }
+}
+
+TEST(Simulation, MassSpringDamperMatchesTheAnalyticSolution) {
+  const auto root = build("mass_spring_damper");
+  const auto run = test_support::simulate(*root, tight(10.0, 0.01, 1e-10));
+  const double c = 4, d = 0.4, m = 1, s0 = 1;
+  const double w = std::sqrt(c / m), zeta = d / (2 * std::sqrt(c * m)), wd = w * std::sqrt(1 - zeta * zeta);
+  const auto s = run.results.series("mass.s");
+  double worst = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double t = run.results.times()[i];
+    worst = std::max(worst, std::fabs(s[i] - std::exp(-zeta * w * t) * (s0 * std::cos(wd * t) + zeta * w * s0 / wd * std::sin(wd * t))));
+  }
+  // global error of a 1e-10 tolerance BDF run over ~3 periods: well below 1e-7
+  EXPECT_LT(worst, 1e-7);
+}
+
+// A second linear DAE: RC discharge, the capacitor's current through algebraic pin
+// variables; v(t) = v0 exp(-t / (R C)).
+TEST(Simulation, RcDischargeMatchesTheExponential) {
+  class Rc : public Component {
+   public:
+    Rc() : Component("") {
+      auto& r = add<Resistor>("r", 2.0);
+      auto& c = add<Capacitor>("c", 0.5, 3.0);
+      auto& g = add<Ground>("g");
+      connect(c.p, r.p);
+      connect(c.n, r.n);
+      connect(c.n, g.p);
+    }
+  };
+  Rc model;
+  const auto run = test_support::simulate(model, tight(3.0, 0.05, 1e-10));
+  const auto v = run.results.series("c.v");
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(v[i], 3.0 * std::exp(-run.results.times()[i] / 1.0), 1e-7);
+}
+
+TEST(Simulation, LinearSolversAndJacobiansAgree) {
+  const auto root = build("mass_chain", {{"n", 20}});
+  std::vector<double> endStates;
+  for (auto solver : {LinearSolverKind::Klu, LinearSolverKind::Dense})
+    for (auto jacobian : {JacobianKind::Symbolic, JacobianKind::FiniteDifference}) {
+      SimulationOptions o = tight(2.0, 0.1, 1e-9);
+      o.linearSolver = solver;
+      o.jacobian = jacobian;
+      const auto run = test_support::simulate(*root, o);
+      endStates.push_back(run.results.rows().back()[run.results.column("mass20.s")]);
+      EXPECT_GT(run.report.statistics.jacobianEvaluations, 0);
+    }
+  // Same problem, same tolerance: end states agree to a few times the tolerance.
+  for (double s : endStates) EXPECT_NEAR(s, endStates[0], 1e-6);
+}
+
+TEST(Simulation, OneCompiledModelServesConcurrentSimulations) {
+  const auto root = build("pendulum_cartesian");
+  const auto model = compileModel(*root);
+  std::vector<double> lengths{0.5, 1.0, 1.5, 2.0};
+  std::vector<double> periods(lengths.size());
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < lengths.size(); ++k)
+    threads.emplace_back([&, k] {
+      ParameterValues p(model);
+      p.set("L", lengths[k]);
+      Simulation simulation(model, p);
+      ResultTable table;
+      simulation.run(tight(6.0, 0.01, 1e-10), table);
+      const auto c = models::upwardCrossings(table.times(), table.series("x"), table.series("vx"));
+      periods[k] = (c.back() - c.front()) / static_cast<double>(c.size() - 1);
+    });
+  for (auto& t : threads) t.join();
+  for (std::size_t k = 0; k < lengths.size(); ++k) {
+    const double exact = 4.0 * std::sqrt(lengths[k] / 9.81) * models::completeEllipticK(std::sin(0.5));
+    EXPECT_NEAR(periods[k] / exact, 1.0, 1e-6) << "L = " << lengths[k];
+  }
+}
+
+TEST(Simulation, DerivedParametersFollowOverrides) {
+  class Model : public Component {
+   public:
+    Model() : Component("") {
+      const Expression a = parameter("a", 2.0);
+      const Expression b = parameter("b", a * a);  // derived
+      const Expression x = variable("x", {.start = b, .fixed = true});
+      equation(der(x) == 0.0);
+    }
+  };
+  Model m;
+  auto run = test_support::simulate(m, tight(0.1, 0.1), {{"a", 3.0}});
+  EXPECT_DOUBLE_EQ(run.results.series("x").back(), 9.0);
+}

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "models/CommandLine.h"
+
+using acausim::models::runCommandLine;
+
+namespace {
+struct Output {
+  int status;
+  std::string out, err;
+};
+Output run(std::vector<std::string> args) {
+  args.insert(args.begin(), "acausim");
+  std::ostringstream out, err;
+  const int status = runCommandLine(args, out, err);
+  return {status, out.str(), err.str()};
+}
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string temporary(const std::string& name) { return ::testing::TempDir() + "acausim_cli_" + name; }
+}  // namespace
+
+TEST(CommandLine, ListsOneModelPerLine) {
+  const Output o = run({"list"});
+  EXPECT_EQ(o.status, 0);
+  EXPECT_NE(o.out.find("pendulum_cartesian"), std::string::npos);
+  EXPECT_NE(o.out.find("\nresistor_current"), std::string::npos);
+}
+
+TEST(CommandLine, DescribeShowsTheCompiledStructure) {
+  const Output o = run({"describe", "pendulum_cartesian"});
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("differential index:      3"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("d/dt of (rod constraint"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("states at t = 0 (2): y vy"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("Jacobian nonzeros"), std::string::npos) << o.out;
+}
+
+TEST(CommandLine, RunWritesCsvAndSummary) {
+  const std::string csv = temporary("p.csv"), json = temporary("p.json");
+  const Output o = run({"run", "pendulum_cartesian", "--param", "L=1.5", "--t-end", "1", "--dt", "0.5", "--out", csv, "--summary", json});
+  ASSERT_EQ(o.status, 0) << o.err;
+  const std::string text = readFile(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "time,x,y,vx,vy,lambda");
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);  // header + t = 0, 0.5, 1
+  const std::string summary = readFile(json);
+  EXPECT_NE(summary.find("\"period_theory\""), std::string::npos);
+  EXPECT_NE(summary.find("\"L\": 1.5"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"steps\""), std::string::npos);
+}
+
+TEST(CommandLine, UnknownParameterFailsLoudly) {
+  const Output o = run({"run", "pendulum_cartesian", "--param", "Length=2"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.err.find("unknown parameter 'Length'"), std::string::npos) << o.err;
+}
+
+TEST(CommandLine, UnknownModelAndBadNumbersAreUsageErrors) {
+  EXPECT_EQ(run({"run", "pendulum_cartesain"}).status, 2);
+  EXPECT_NE(run({"run", "pendulum_cartesain"}).err.find("did you mean 'pendulum_cartesian'"), std::string::npos);
+  EXPECT_EQ(run({"run", "pendulum_cartesian", "--t-end", "ten"}).status, 2);
+  EXPECT_EQ(run({"run", "pendulum_cartesian", "--bogus"}).status, 2);
+  EXPECT_EQ(run({"frobnicate"}).status, 2);
+  EXPECT_EQ(run({"--help"}).status, 0);
+}
+
+TEST(CommandLine, FailedRunKeepsResultsAndExitsNonZero) {
+  // Without dynamic state selection the pendulum's y-state fails at the bottom (~0.53 s).
+  const std::string csv = temporary("fail.csv"), json = temporary("fail.json");
+  const Output o = run({"run", "pendulum_cartesian", "--no-dynamic-states", "--t-end", "2", "--out", csv, "--summary", json});
+  EXPECT_EQ(o.status, 1) << o.out;
+  EXPECT_NE(o.err.find("failed at t = "), std::string::npos) << o.err;
+  const std::string text = readFile(csv);
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 20);
+  EXPECT_NE(readFile(json).find("\"status\": \"failed\""), std::string::npos);
+}
+
+TEST(CommandLine, StructuralParametersRecompile) {
+  const Output o = run({"describe", "mass_chain", "--param", "n=3"});
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_NE(o.out.find("structural parameter n = 3"), std::string::npos);
+  EXPECT_NE(o.out.find("states at t = 0 (6)"), std::string::npos) << o.out;
+  EXPECT_EQ(run({"describe", "mass_chain", "--param", "n=2.5"}).status, 2);
+}
