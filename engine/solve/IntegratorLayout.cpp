@@ -46,18 +46,33 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
   const auto& s = model.structure;
   auto differential = [&](int v) { return v >= 0 && v < static_cast<int>(selection.isDifferential.size()) && selection.isDifferential[v]; };
   std::vector<int> unknownOf(n, -1);
-  for (int v = 0; v < n; ++v) {
+  // y' of its antiderivative, unless it is a state itself (then it gets its own y slot and an
+  // order-reduction row).
+  auto isDerivativeSlot = [&](int v) {
     const int anti = s.variableAntiderivative[v];
-    if (anti >= 0 && differential(anti)) continue;  // this is y' of its antiderivative
-    if (!model.variableOccurs[v] && !differential(v)) continue;
+    return anti >= 0 && differential(anti) && !differential(v);
+  };
+  for (int v = 0; v < n; ++v) {
+    if (isDerivativeSlot(v)) continue;
+    const int anti = s.variableAntiderivative[v];
+    const bool chained = anti >= 0 && differential(anti);
+    if (!chained && !model.variableOccurs[v] && !differential(v)) continue;
     unknownOf[v] = static_cast<int>(layout.unknownVariable.size());
     layout.unknownVariable.push_back(v);
-    layout.unknownDerivative.push_back(differential(v) ? s.variableDerivative[v] : -1);
+    layout.unknownIsDifferential.push_back(differential(v) ? 1 : 0);
+    const int d = differential(v) ? s.variableDerivative[v] : -1;
+    // the derivative is read from y' only if it is not a chained state with its own slot
+    layout.unknownDerivative.push_back(d >= 0 && isDerivativeSlot(d) ? d : -1);
+  }
+  for (int v = 0; v < n; ++v) {
+    const int anti = s.variableAntiderivative[v];
+    if (anti >= 0 && differential(anti) && differential(v)) layout.orderReductions.push_back({unknownOf[anti], unknownOf[v]});
   }
   layout.size = static_cast<int>(layout.unknownVariable.size());
-  const int equations = static_cast<int>(model.system.equations.size());
+  layout.modelEquations = static_cast<int>(model.system.equations.size());
+  const int equations = layout.modelEquations + static_cast<int>(layout.orderReductions.size());
   int differentials = 0;
-  for (int d : layout.unknownDerivative) differentials += d >= 0 ? 1 : 0;
+  for (char d : layout.unknownIsDifferential) differentials += d ? 1 : 0;
   layout.differentialCount = {differentials};
   if (layout.size != equations || selection.singular) {
     std::ostringstream m;
@@ -87,6 +102,11 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
     entryColumn[k] = column;
     columnRow.push_back({column, model.jacobian[k].equation});
   }
+  for (std::size_t k = 0; k < layout.orderReductions.size(); ++k) {
+    const int row = layout.modelEquations + static_cast<int>(k);
+    columnRow.push_back({layout.orderReductions[k].first, row});
+    columnRow.push_back({layout.orderReductions[k].second, row});
+  }
   std::sort(columnRow.begin(), columnRow.end());
   columnRow.erase(std::unique(columnRow.begin(), columnRow.end()), columnRow.end());
   layout.columnStart.assign(layout.size + 1, 0);
@@ -102,6 +122,15 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
     const auto end = layout.rowIndex.begin() + layout.columnStart[c + 1];
     layout.entryPosition[k] = static_cast<int>(std::lower_bound(begin, end, model.jacobian[k].equation) - layout.rowIndex.begin());
   }
+  auto position = [&](int column, int row) {
+    const auto begin = layout.rowIndex.begin() + layout.columnStart[column];
+    const auto end = layout.rowIndex.begin() + layout.columnStart[column + 1];
+    return static_cast<int>(std::lower_bound(begin, end, row) - layout.rowIndex.begin());
+  };
+  for (std::size_t k = 0; k < layout.orderReductions.size(); ++k) {
+    const int row = layout.modelEquations + static_cast<int>(k);
+    layout.orderReductionPositions.push_back({position(layout.orderReductions[k].first, row), position(layout.orderReductions[k].second, row)});
+  }
   layout.selection = std::move(selection);
   return layout;
 }
@@ -109,7 +138,7 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
 std::vector<std::string> stateNames(const CompiledModel& model, const IntegratorLayout& layout) {
   std::vector<std::string> names;
   for (int i = 0; i < layout.size; ++i)
-    if (layout.unknownDerivative[i] >= 0) names.push_back(model.system.variables[layout.unknownVariable[i]].name);
+    if (layout.unknownIsDifferential[i]) names.push_back(model.system.variables[layout.unknownVariable[i]].name);
   return names;
 }
 

@@ -122,6 +122,8 @@ struct Simulation::Impl {
     scatter(residualWork, t, yy, yyp);
     model->residualTape.evaluate(residualWork.data());
     model->residualTape.gatherOutputs(residualWork.data(), r);
+    for (std::size_t k = 0; k < layout.orderReductions.size(); ++k)
+      r[layout.modelEquations + k] = yyp[layout.orderReductions[k].first] - yy[layout.orderReductions[k].second];
     for (int e = 0; e < layout.size; ++e)
       if (!std::isfinite(r[e])) {
         nonFiniteEquation = e;
@@ -146,12 +148,20 @@ struct Simulation::Impl {
       }
       for (std::size_t k = 0; k < jacobianValues.size(); ++k)
         data[layout.entryPosition[k]] += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
+      for (const auto& [first, second] : layout.orderReductionPositions) {
+        data[first] += cj;
+        data[second] += -1.0;
+      }
     } else {
       SUNMatZero(J);
       for (std::size_t k = 0; k < jacobianValues.size(); ++k) {
         const int p = layout.entryPosition[k];
         const int column = static_cast<int>(std::upper_bound(layout.columnStart.begin(), layout.columnStart.end(), p) - layout.columnStart.begin()) - 1;
         SM_ELEMENT_D(J, layout.rowIndex[p], column) += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
+      }
+      for (std::size_t k = 0; k < layout.orderReductions.size(); ++k) {
+        SM_ELEMENT_D(J, layout.modelEquations + k, layout.orderReductions[k].first) += cj;
+        SM_ELEMENT_D(J, layout.modelEquations + k, layout.orderReductions[k].second) += -1.0;
       }
     }
   }
@@ -243,8 +253,9 @@ struct Simulation::Impl {
     for (int i = 0; i < n; ++i) {
       const int v = layout.unknownVariable[i];
       yy[i] = residualWork[v];
-      yyp[i] = layout.unknownDerivative[i] >= 0 ? residualWork[layout.unknownDerivative[i]] : 0.0;
-      ids[i] = layout.unknownDerivative[i] >= 0 ? 1.0 : 0.0;
+      const int d = layout.unknownIsDifferential[i] ? model->structure.variableDerivative[v] : -1;
+      yyp[i] = d >= 0 ? residualWork[d] : 0.0;
+      ids[i] = layout.unknownIsDifferential[i] ? 1.0 : 0.0;
       tolerances[i] = options.absoluteTolerance * std::max(std::fabs(model->system.variables[v].nominal), 1e-12);
     }
     ida = checkPointer(IDACreate(context), "IDACreate");
@@ -312,6 +323,7 @@ struct Simulation::Impl {
     IDAGetLastStep(ida, &hLast);
     m << "the integrator failed at t = " << t << " (" << (reason.empty() ? IDAGetReturnFlagName(flag) : reason.c_str())
       << "), last step size " << hLast << ", attempted step " << h << ".";
+    if (nonFiniteEquation >= layout.modelEquations) nonFiniteEquation = -1;
     if (nonFiniteEquation >= 0) {
       const FlatEquation& e = model->system.equations[nonFiniteEquation];
       m << "\nThe residual of an equation in '" << (e.component.empty() ? "(model)" : e.component)
@@ -326,7 +338,7 @@ struct Simulation::Impl {
     int worst = 0;
     for (int e = 1; e < layout.size; ++e)
       if (!(std::fabs(r[e]) <= std::fabs(r[worst]))) worst = e;
-    if (layout.size > 0) {
+    if (layout.size > 0 && worst < layout.modelEquations) {
       const FlatEquation& e = model->system.equations[worst];
       m << "\nLargest residual " << r[worst] << " in '" << (e.component.empty() ? "(model)" : e.component) << "': " << e.description;
     }

@@ -289,9 +289,6 @@ TEST(Planar, TorsionPendulumThroughRevoluteFlange) {
 }
 
 TEST(Planar, PrismaticWithTranslationalSpringUnderGravity) {
-  GTEST_SKIP() << "engine: 'makeIntegratorLayout: Jacobian entry of a variable outside the layout' for a Body on a Prismatic "
-                  "joint (also when the prismatic sits on a revolute); the residual/Jacobian test of the same model passes; "
-                  "reported to the lead";
   VerticalSlider model;
   const auto run = simulate(model, 10.0);
   const double equilibrium = 1.0 - 9.81 / 4.0;  // s where c (s - 1) = -m g
@@ -302,9 +299,6 @@ TEST(Planar, PrismaticWithTranslationalSpringUnderGravity) {
 }
 
 TEST(Planar, PlanarSpringDamperAlongPrismatic) {
-  GTEST_SKIP() << "engine: 'makeIntegratorLayout: Jacobian entry of a variable outside the layout' for a Body on a Prismatic "
-                  "joint (also when the prismatic sits on a revolute); the residual/Jacobian test of the same model passes; "
-                  "reported to the lead";
   PlanarSpringSlider model(0.0);
   const auto run = simulate(model, 10.0);
   const double period = meanPeriod(models::upwardCrossings(run->table.times(), shifted(run->table.series("slide.s"), -1.0), run->table.series("slide.v")));
