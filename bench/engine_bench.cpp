@@ -95,9 +95,7 @@ void tapeBenchmark(benchmark::State& state, bool jacobian) {
   const std::vector<double> start = startValues(*model, parameters);
   std::vector<double> work;
   tape.initializeWork(work);
-  for (int v = 0; v < model->variableCount(); ++v) work[v] = start[v];
-  for (int p = 0; p < model->parameterCount(); ++p) work[model->parameterSlot(p)] = parameters[p];
-  work[model->timeSlot()] = 0.0;
+  model->loadInputs(work, start, parameters, 0.0);
   for (auto _ : state) {
     tape.evaluate(work.data());
     benchmark::DoNotOptimize(work.data());

@@ -193,14 +193,7 @@ int commandDescribe(const std::vector<std::string>& args, std::ostream& out) {
   try {
     const auto values = parameters.evaluate();
     const InitializationResult init = initializeConsistently(m, values, definition.defaults.startTime);
-    std::vector<double> work;
-    m.jacobianTape.initializeWork(work);
-    std::copy(init.values.begin(), init.values.end(), work.begin());
-    for (int p = 0; p < m.parameterCount(); ++p) work[m.parameterSlot(p)] = values[p];
-    work[m.timeSlot()] = definition.defaults.startTime;
-    m.jacobianTape.evaluate(work.data());
-    std::vector<double> jacobian(m.jacobian.size());
-    m.jacobianTape.gatherOutputs(work.data(), jacobian.data());
+    const std::vector<double> jacobian = m.evaluate(m.jacobianTape, init.values, values, definition.defaults.startTime);
     const IntegratorLayout layout = makeIntegratorLayout(m, selectStates(m, jacobian));
     const auto states = stateNames(m, layout);
     out << "states at t = " << definition.defaults.startTime << " (" << states.size() << "):";

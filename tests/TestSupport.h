@@ -41,11 +41,7 @@ inline double jacobianFiniteDifferenceError(const CompiledModel& m, const std::v
   std::vector<double> work, jacobianWork;
   m.residualTape.initializeWork(work);
   m.jacobianTape.initializeWork(jacobianWork);
-  auto load = [&](std::vector<double>& w, const std::vector<double>& x) {
-    std::copy(x.begin(), x.end(), w.begin());
-    for (int p = 0; p < m.parameterCount(); ++p) w[m.parameterSlot(p)] = parameters[p];
-    w[m.timeSlot()] = t;
-  };
+  auto load = [&](std::vector<double>& w, const std::vector<double>& x) { m.loadInputs(w, x, parameters, t); };
   load(jacobianWork, values);
   m.jacobianTape.evaluate(jacobianWork.data());
   std::vector<double> symbolic(m.jacobian.size());

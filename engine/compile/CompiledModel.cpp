@@ -1,5 +1,6 @@
 #include "engine/compile/CompiledModel.h"
 
+#include <algorithm>
 #include <chrono>
 #include <unordered_map>
 
@@ -15,6 +16,28 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 }  // namespace
+
+void CompiledModel::loadParametersAndTime(std::vector<double>& work, const std::vector<double>& parameters, double time) const {
+  for (int p = 0; p < parameterCount(); ++p) work[parameterSlot(p)] = parameters[p];
+  work[timeSlot()] = time;
+}
+
+void CompiledModel::loadInputs(std::vector<double>& work, const std::vector<double>& variables, const std::vector<double>& parameters,
+                               double time) const {
+  std::copy(variables.begin(), variables.begin() + variableCount(), work.begin());
+  loadParametersAndTime(work, parameters, time);
+}
+
+std::vector<double> CompiledModel::evaluate(const Tape& tape, const std::vector<double>& variables,
+                                            const std::vector<double>& parameters, double time) const {
+  std::vector<double> work;
+  tape.initializeWork(work);
+  loadInputs(work, variables, parameters, time);
+  tape.evaluate(work.data());
+  std::vector<double> outputs(tape.outputs().size());
+  tape.gatherOutputs(work.data(), outputs.data());
+  return outputs;
+}
 
 std::shared_ptr<const CompiledModel> compileModel(const Component& root, const CompileOptions& options) {
   auto model = std::make_shared<CompiledModel>();

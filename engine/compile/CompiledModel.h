@@ -57,6 +57,14 @@ struct CompiledModel {
   int parameterSlot(int p) const { return variableCount() + p; }
   int timeSlot() const { return variableCount() + parameterCount(); }
   int inputCount() const { return timeSlot() + 1; }
+  /// Writes parameter values and time into a tape work array (any of the three tapes).
+  void loadParametersAndTime(std::vector<double>& work, const std::vector<double>& parameters, double time) const;
+  /// Writes all variable values too (size variableCount()).
+  void loadInputs(std::vector<double>& work, const std::vector<double>& variables, const std::vector<double>& parameters,
+                  double time) const;
+  /// Runs a tape once at the given point and returns its outputs (slow path: allocates).
+  std::vector<double> evaluate(const Tape& tape, const std::vector<double>& variables, const std::vector<double>& parameters,
+                               double time) const;
 
   Tape residualTape;                        // outputs: one residual per equation
   Tape jacobianTape;                        // outputs: one value per jacobian entry

@@ -38,11 +38,7 @@ InitializationResult initializeConsistently(const CompiledModel& model, const st
   std::vector<double> residualWork, jacobianWork;
   model.residualTape.initializeWork(residualWork);
   model.jacobianTape.initializeWork(jacobianWork);
-  auto setInputs = [&](std::vector<double>& w, const std::vector<double>& x) {
-    std::copy(x.begin(), x.end(), w.begin());
-    for (int p = 0; p < model.parameterCount(); ++p) w[model.parameterSlot(p)] = parameters[p];
-    w[model.timeSlot()] = startTime;
-  };
+  auto setInputs = [&](std::vector<double>& w, const std::vector<double>& x) { model.loadInputs(w, x, parameters, startTime); };
   std::vector<double> x = start;
   std::vector<double> scale(n);
   for (int v = 0; v < n; ++v) scale[v] = std::max(std::fabs(model.system.variables[v].nominal), 1e-12);

@@ -71,9 +71,6 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
   layout.size = static_cast<int>(layout.unknownVariable.size());
   layout.modelEquations = static_cast<int>(model.system.equations.size());
   const int equations = layout.modelEquations + static_cast<int>(layout.orderReductions.size());
-  int differentials = 0;
-  for (char d : layout.unknownIsDifferential) differentials += d ? 1 : 0;
-  layout.differentialCount = {differentials};
   if (layout.size != equations || selection.singular) {
     std::ostringstream m;
     m << "state selection failed: " << equations << " equations for " << layout.size

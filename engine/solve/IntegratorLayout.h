@@ -21,7 +21,6 @@ struct IntegratorLayout {
   std::vector<int> unknownVariable;      // y[i] is this augmented variable
   std::vector<int> unknownDerivative;    // y'[i] is this augmented variable, or -1 (algebraic)
   std::vector<char> unknownIsDifferential;  // y[i] has a y'[i] (IDASetId 1)
-  std::vector<int> differentialCount;    // number of differential unknowns (in [0])
   // When a state's derivative is itself a state (x and der(x) both differential), der(x)
   // gets its own y slot and an order-reduction row y'[first] - y[second] = 0 is appended
   // after the model's equations (first = unknown of x, second = unknown of der(x)).

@@ -100,10 +100,7 @@ struct Simulation::Impl {
     context = nullptr;
   }
 
-  void setCommonInputs(std::vector<double>& w, double t) const {
-    for (int p = 0; p < model->parameterCount(); ++p) w[model->parameterSlot(p)] = parameters[p];
-    w[model->timeSlot()] = t;
-  }
+  void setCommonInputs(std::vector<double>& w, double t) const { model->loadParametersAndTime(w, parameters, t); }
 
   void scatter(std::vector<double>& w, double t, const double* yy, const double* yyp) const {
     for (int i = 0; i < layout.size; ++i) {
@@ -284,14 +281,19 @@ struct Simulation::Impl {
     long value = 0;
     s = accumulated;
     if (!ida) return;
-    IDAGetNumSteps(ida, &value), s.steps += value;
-    IDAGetNumResEvals(ida, &value), s.residualEvaluations += value;
-    IDAGetNumJacEvals(ida, &value), s.jacobianEvaluations += value;
-    IDAGetNumNonlinSolvIters(ida, &value), s.nonlinearIterations += value;
-    IDAGetNumErrTestFails(ida, &value), s.errorTestFailures += value;
-    IDAGetNumNonlinSolvConvFails(ida, &value), s.convergenceFailures += value;
-    IDAGetNumLinSolvSetups(ida, &value), s.linearSolverSetups += value;
-    IDAGetNumLinResEvals(ida, &value), s.residualEvaluations += value;
+    // each counter of this integrator session, added to those of earlier sessions
+    const std::pair<int (*)(void*, long*), long*> counters[] = {
+        {IDAGetNumSteps, &s.steps},
+        {IDAGetNumResEvals, &s.residualEvaluations},
+        {IDAGetNumLinResEvals, &s.residualEvaluations},
+        {IDAGetNumJacEvals, &s.jacobianEvaluations},
+        {IDAGetNumNonlinSolvIters, &s.nonlinearIterations},
+        {IDAGetNumErrTestFails, &s.errorTestFailures},
+        {IDAGetNumNonlinSolvConvFails, &s.convergenceFailures},
+        {IDAGetNumLinSolvSetups, &s.linearSolverSetups},
+    };
+    for (const auto& [get, total] : counters)
+      if (get(ida, &value) == IDA_SUCCESS) *total += value;
     double h = 0;
     IDAGetLastStep(ida, &h);
     s.lastStepSize = h;

@@ -83,9 +83,7 @@ void checkResidualAndJacobian(const Component& root) {
   const InitializationResult init = initializeConsistently(*model, parameters, 0.0);
   const int nv = model->variableCount();
   std::vector<double> inputs(model->inputCount(), 0.0);
-  std::copy(init.values.begin(), init.values.end(), inputs.begin());
-  for (int p = 0; p < model->parameterCount(); ++p) inputs[model->parameterSlot(p)] = parameters[p];
-  inputs[model->timeSlot()] = 0.0;
+  model->loadInputs(inputs, init.values, parameters, 0.0);
 
   const auto residual = evaluateTape(model->residualTape, inputs);
   for (std::size_t e = 0; e < residual.size(); ++e)
