@@ -43,7 +43,10 @@ run options:
   --jacobian symbolic|fd         iteration matrix from the symbolic Jacobian (default) or
                                  from coloured finite differences
   --no-dynamic-states    keep the initial state selection for the whole run
+  --interpolate-outputs  do not step onto output instants; interpolate rows between steps
+                         (fewer steps; algebraic outputs such as forces are less accurate)
   --max-step H           largest integrator step [s]
+  --max-steps N          stop with a failure after N integrator steps (default 50000000)
   --progress             progress on stderr (default: only when stderr is a terminal)
   --quiet                no summary on stdout
 
@@ -69,10 +72,12 @@ struct RunArguments {
   std::string model;
   std::vector<std::pair<std::string, double>> parameters;
   std::optional<double> tEnd, dt, rtol, atol, maxStep;
+  std::optional<long> maxSteps;
   std::string out, summary;
   LinearSolverKind linearSolver = LinearSolverKind::Klu;
   JacobianKind jacobian = JacobianKind::Symbolic;
   bool dynamicStates = true;
+  bool interpolateOutputs = false;
   bool quiet = false;
   bool progress = false;
 };
@@ -103,6 +108,10 @@ RunArguments parseRun(const std::vector<std::string>& args, std::size_t first) {
       r.atol = parseNumber(value(), a);
     } else if (a == "--max-step") {
       r.maxStep = parseNumber(value(), a);
+    } else if (a == "--max-steps") {
+      const double n = parseNumber(value(), a);
+      if (n < 1 || n != std::floor(n)) throw UsageError("--max-steps must be a positive whole number");
+      r.maxSteps = static_cast<long>(n);
     } else if (a == "--out") {
       r.out = value();
     } else if (a == "--summary") {
@@ -119,6 +128,8 @@ RunArguments parseRun(const std::vector<std::string>& args, std::size_t first) {
       else throw UsageError("--jacobian must be symbolic or fd, got '" + v + "'");
     } else if (a == "--no-dynamic-states") {
       r.dynamicStates = false;
+    } else if (a == "--interpolate-outputs") {
+      r.interpolateOutputs = true;
     } else if (a == "--quiet") {
       r.quiet = true;
     } else if (a == "--progress") {
@@ -230,9 +241,11 @@ int commandRun(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (a.rtol) options.relativeTolerance = *a.rtol;
   if (a.atol) options.absoluteTolerance = *a.atol;
   if (a.maxStep) options.maxStepSize = *a.maxStep;
+  if (a.maxSteps) options.maxSteps = *a.maxSteps;
   options.linearSolver = a.linearSolver;
   options.jacobian = a.jacobian;
   options.dynamicStateSelection = a.dynamicStates;
+  options.stopAtOutputTimes = !a.interpolateOutputs;
   if (!(options.endTime >= options.startTime)) throw UsageError("--t-end must not be before the start time");
   if (!(options.outputInterval > 0)) throw UsageError("--dt must be positive");
   if (!(options.relativeTolerance > 0) || !(options.absoluteTolerance > 0)) throw UsageError("tolerances must be positive");

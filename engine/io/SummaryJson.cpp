@@ -46,6 +46,7 @@ std::string summaryJson(const RunSummary& s) {
                  {"convergence_failures", st.convergenceFailures},
                  {"linear_solver_setups", st.linearSolverSetups},
                  {"state_reselections", st.stateReselections},
+                 {"restarts", st.restarts},
                  {"initialization_iterations", st.initializationIterations},
                  {"integrator_unknowns", st.integratorUnknowns},
                  {"jacobian_nonzeros", st.jacobianNonzeros},

@@ -31,7 +31,8 @@ LeafNamer FlatSystem::namer() const {
       return variables[n.index].name;
     if (n.operation == Operation::Parameter && n.index >= 0 && n.index < static_cast<std::int64_t>(parameters.size()))
       return parameters[n.index].name;
-    return "?" + std::to_string(n.index);
+    std::string unknown = std::to_string(n.index);
+    return unknown.insert(0, 1, '?');  // (not "?" + ...: GCC 12 -Wrestrict false positive)
   };
 }
 

@@ -64,7 +64,7 @@ struct Simulation::Impl {
 
   // scratch: one work array per tape
   std::vector<double> residualWork, jacobianWork, outputWork;
-  std::vector<double> jacobianValues, outputValues, fdResidual, fdY, fdYp;
+  std::vector<double> jacobianValues, outputValues, fdResidual, fdBase, fdY, fdYp;
   IntegratorLayout layout;
   std::vector<std::vector<int>> colours;
 
@@ -82,6 +82,15 @@ struct Simulation::Impl {
   std::string idaMessage;
   long residualEvaluationsFD = 0;
   SolverStatistics accumulated;  // from earlier integrator sessions (before re-selections)
+  // The integrator stops exactly at every output instant, so that output rows are solution
+  // points rather than interpolants: IDA's interpolant is accurate for the states, but the
+  // algebraic unknowns (reaction forces, dummy derivatives) are left out of its error test
+  // and their interpolation between steps can be poor.
+  double stopTime = INFINITY;
+  void setStopTime(double t) {
+    stopTime = t;
+    if (ida) check(IDASetStopTime(ida, std::min(stopTime, options.endTime)), "IDASetStopTime");
+  }
 
   ~Impl() { freeIntegrator(); }
 
@@ -163,41 +172,64 @@ struct Simulation::Impl {
     }
   }
 
-  // Coloured forward differences of F(t, y + h e_j, y' + cj h e_j): column j of dF/dy + cj dF/dy'.
-  int finiteDifferenceJacobian(double t, double cj, const double* yy, const double* yyp, const double* r0, SUNMatrix J) {
+  // Coloured forward differences for column j of dF/dy + cj dF/dy' (Curtis, Powell & Reid
+  // colouring). The y and y' parts are differenced separately: perturbing y' by cj*h, as a
+  // combined difference would, is a huge perturbation when the step is small (cj = O(1/h)),
+  // and equations that are nonlinear in y' (d/dt of a velocity constraint contains der(x)^2)
+  // then give a useless matrix.
+  int finiteDifferenceJacobian(double t, double cj, const double* yy, const double* yyp, SUNMatrix J) {
     const int n = layout.size;
     fdY.assign(yy, yy + n);
     fdYp.assign(yyp, yyp + n);
     fdResidual.resize(n);
+    fdBase.resize(n);
     std::vector<double> step(n);
     const double root = std::sqrt(2.2e-16);
-    if (options.linearSolver == LinearSolverKind::Klu) {
+    const bool sparse = options.linearSolver == LinearSolverKind::Klu;
+    if (sparse) {
       sunindextype* starts = SUNSparseMatrix_IndexPointers(J);
       sunindextype* rows = SUNSparseMatrix_IndexValues(J);
+      double* data = SUNSparseMatrix_Data(J);
       for (int c = 0; c <= n; ++c) starts[c] = layout.columnStart[c];
-      for (int k = 0; k < layout.nonzeros(); ++k) rows[k] = layout.rowIndex[k];
+      for (int k = 0; k < layout.nonzeros(); ++k) {
+        rows[k] = layout.rowIndex[k];
+        data[k] = 0.0;
+      }
     } else {
       SUNMatZero(J);
     }
-    for (const auto& colour : colours) {
-      for (int j : colour) {
-        const double nominal = model->system.variables[layout.unknownVariable[j]].nominal;
-        step[j] = root * std::max({std::fabs(yy[j]), std::fabs(nominal), 1e-8});
-        fdY[j] = yy[j] + step[j];
-        fdYp[j] = yyp[j] + cj * step[j];
-      }
-      const int flag = residual(t, fdY.data(), fdYp.data(), fdResidual.data());
-      ++residualEvaluationsFD;
-      if (flag != 0) return flag;
-      for (int j : colour) {
-        for (int p = layout.columnStart[j]; p < layout.columnStart[j + 1]; ++p) {
-          const int row = layout.rowIndex[p];
-          const double value = (fdResidual[row] - r0[row]) / step[j];
-          if (options.linearSolver == LinearSolverKind::Klu) SUNSparseMatrix_Data(J)[p] = value;
-          else SM_ELEMENT_D(J, row, j) = value;
+    auto add = [&](int p, int row, int column, double value) {
+      if (sparse) SUNSparseMatrix_Data(J)[p] += value;
+      else SM_ELEMENT_D(J, row, column) += value;
+    };
+    int flag = residual(t, yy, yyp, fdBase.data());
+    ++residualEvaluationsFD;
+    if (flag != 0) return flag;
+    for (int part = 0; part < 2; ++part) {  // 0: dF/dy, 1: cj dF/dy'
+      std::vector<double>& perturbed = part == 0 ? fdY : fdYp;
+      const double* original = part == 0 ? yy : yyp;
+      const double factor = part == 0 ? 1.0 : cj;
+      for (const auto& colour : colours) {
+        bool any = false;
+        for (int j : colour) {
+          if (part == 1 && !layout.unknownIsDifferential[j]) continue;
+          const double nominal = model->system.variables[layout.unknownVariable[j]].nominal;
+          step[j] = root * std::max({std::fabs(original[j]), std::fabs(nominal), 1e-8});
+          perturbed[j] = original[j] + step[j];
+          any = true;
         }
-        fdY[j] = yy[j];
-        fdYp[j] = yyp[j];
+        if (!any) continue;
+        flag = residual(t, fdY.data(), fdYp.data(), fdResidual.data());
+        ++residualEvaluationsFD;
+        if (flag != 0) return flag;
+        for (int j : colour) {
+          if (part == 1 && !layout.unknownIsDifferential[j]) continue;
+          for (int p = layout.columnStart[j]; p < layout.columnStart[j + 1]; ++p) {
+            const int row = layout.rowIndex[p];
+            add(p, row, j, factor * (fdResidual[row] - fdBase[row]) / step[j]);
+          }
+          perturbed[j] = original[j];
+        }
       }
     }
     return 0;
@@ -213,12 +245,12 @@ struct Simulation::Impl {
     }
   }
 
-  static int jacobianCallback(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yyp, N_Vector rr, SUNMatrix J, void* user,
+  static int jacobianCallback(sunrealtype t, sunrealtype cj, N_Vector yy, N_Vector yyp, N_Vector, SUNMatrix J, void* user,
                               N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
       if (self->options.jacobian == JacobianKind::FiniteDifference)
-        return self->finiteDifferenceJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), N_VGetArrayPointer(rr), J);
+        return self->finiteDifferenceJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
       self->symbolicJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
       return 0;
     } catch (const std::exception& e) {
@@ -262,7 +294,7 @@ struct Simulation::Impl {
     check(IDASetUserData(ida, this), "IDASetUserData");
     check(IDASetId(ida, id), "IDASetId");
     check(IDASetSuppressAlg(ida, SUNTRUE), "IDASetSuppressAlg");
-    check(IDASetStopTime(ida, options.endTime), "IDASetStopTime");
+    check(IDASetStopTime(ida, std::min(stopTime, options.endTime)), "IDASetStopTime");
     check(IDASetMaxNumSteps(ida, 100000), "IDASetMaxNumSteps");
     if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");
     if (options.linearSolver == LinearSolverKind::Klu) {
@@ -409,6 +441,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   s.layout = makeIntegratorLayout(model, selectStates(model, s.jacobianValues));
   report.initialStates = stateNames(model, s.layout);
   const bool checkSelection = options.dynamicStateSelection && !s.layout.selection.levels.empty();
+  s.stopTime = INFINITY;
   if (s.layout.size > 0) s.startIntegrator(options.startTime);
 
   double t = options.startTime;
@@ -417,6 +450,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   auto outputTime = [&](long k) { return std::min(options.startTime + static_cast<double>(k) * options.outputInterval, options.endTime); };
   s.emitRow(t, sink, false);  // the consistent initial point itself
   ++outputIndex;
+  if (options.stopAtOutputTimes) s.setStopTime(outputTime(outputIndex));
   if (s.layout.size == 0) {
     // Nothing to integrate (every unknown was an alias of a parameter expression or time):
     // the outputs are explicit functions of time.
@@ -430,10 +464,38 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   }
   long steps = 0;
   int tinySteps = 0;
+  double restartTime = -INFINITY;
+  int restartsHere = 0;
   bool finished = options.endTime <= options.startTime || finishedWithoutIntegrator;
   while (!finished) {
     double tReached = t;
     const int flag = IDASolve(s.ida, options.endTime, &tReached, s.y, s.yp, IDA_ONE_STEP);
+    if ((flag == IDA_CONV_FAIL || flag == IDA_ERR_FAIL) && (t > restartTime || restartsHere < 2)) {
+      // Restart from the last accepted point with a fresh history (order 1, new step size)
+      // and a fresh state selection, as DASSL-family codes are restarted after repeated
+      // failures. The point itself is consistent: it was accepted.
+      restartsHere = t > restartTime ? 1 : restartsHere + 1;
+      restartTime = t;
+      check(IDAGetDky(s.ida, t, 0, s.scratchY), "IDAGetDky");
+      check(IDAGetDky(s.ida, t, 1, s.scratchYp), "IDAGetDky");
+      s.scatter(s.residualWork, t, N_VGetArrayPointer(s.scratchY), N_VGetArrayPointer(s.scratchYp));
+      SolverStatistics sofar;
+      s.harvestStatistics(sofar);
+      s.accumulated = sofar;
+      ++s.accumulated.restarts;
+      if (checkSelection) {
+        s.jacobianAtCurrentPoint(t);
+        structure::DummySelection fresh = selectStates(model, s.jacobianValues);
+        if (fresh.isDifferential != s.layout.selection.isDifferential) {
+          s.layout = makeIntegratorLayout(model, std::move(fresh));
+          report.reselections.push_back({t, stateNames(model, s.layout)});
+          ++s.accumulated.stateReselections;
+        }
+      }
+      s.nonFiniteEquation = -1;
+      s.startIntegrator(t);
+      continue;
+    }
     if (flag < 0) {
       const std::string message = s.failureMessage(flag, tReached);
       s.harvestStatistics(report.statistics);
@@ -460,8 +522,9 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
         break;
       }
       ++outputIndex;
+      if (options.stopAtOutputTimes) s.setStopTime(outputTime(outputIndex));
     }
-    if (flag == IDA_TSTOP_RETURN || t >= options.endTime) finished = true;
+    if (t >= options.endTime) finished = true;
     if (finished) break;
     if (checkSelection) {
       s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));

@@ -36,6 +36,9 @@ struct SimulationOptions {
   double maxStepSize = 0.0;     // s; 0 = no limit
   long maxSteps = 50'000'000;   // integrator steps over the whole run
   bool dynamicStateSelection = true;
+  /// Step exactly onto every output instant (accurate algebraic outputs); if false, output
+  /// rows are interpolated between the integrator's own steps (fewer steps).
+  bool stopAtOutputTimes = true;
   double reselectionThreshold = 0.1;  // re-select when a level's quality falls below this
   /// Called after each output row with the simulated time (for progress displays).
   std::function<void(double time)> progress;
@@ -50,6 +53,7 @@ struct SolverStatistics {
   long convergenceFailures = 0;
   long linearSolverSetups = 0;
   int stateReselections = 0;
+  int restarts = 0;                  // integrator restarts after repeated convergence/error-test failures
   int initializationIterations = 0;
   int jacobianNonzeros = 0;          // of the integrator's iteration matrix
   int integratorUnknowns = 0;

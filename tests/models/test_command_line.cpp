@@ -73,11 +73,11 @@ TEST(CommandLine, UnknownModelAndBadNumbersAreUsageErrors) {
 }
 
 TEST(CommandLine, FailedRunKeepsResultsAndExitsNonZero) {
-  // Without dynamic state selection the pendulum's y-state fails at the bottom (~0.53 s).
+  // A step budget the run cannot meet: it fails part-way, deterministically.
   const std::string csv = temporary("fail.csv"), json = temporary("fail.json");
-  const Output o = run({"run", "pendulum_cartesian", "--no-dynamic-states", "--t-end", "2", "--out", csv, "--summary", json});
+  const Output o = run({"run", "pendulum_cartesian", "--max-steps", "300", "--t-end", "2", "--out", csv, "--summary", json});
   EXPECT_EQ(o.status, 1) << o.out;
-  EXPECT_NE(o.err.find("failed at t = "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("exceeded 300 integrator steps at t = "), std::string::npos) << o.err;
   const std::string text = readFile(csv);
   EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 20);
   EXPECT_NE(readFile(json).find("\"status\": \"failed\""), std::string::npos);

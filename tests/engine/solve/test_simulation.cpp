@@ -50,26 +50,18 @@ TEST(Simulation, CartesianPendulumKeepsItsConstraintAndPeriod) {
   EXPECT_EQ(run.report.initialStates, (std::vector<std::string>{"y", "vy"}));
 }
 
-TEST(Simulation, PendulumWithoutDynamicStateSelectionFailsAtTheBottom) {
-  // With y kept as the state, x = +-sqrt(L^2 - y^2) has no derivative at the bottom: the
-  // integrator must fail (this is why dynamic state selection exists), with a message.
+TEST(Simulation, PendulumStatesSwitchBeforeTheBottom) {
+  // Released at theta0 = 1 rad, |x| > |y|: y is chosen first (der(x) is the dummy). y cannot
+  // determine x near the bottom (dx/dy is infinite there), so the run switches to x when the
+  // selection's quality, about |x|/|y|, falls below 0.1, i.e. about 0.1 rad before the bottom
+  // (reached at T/4 = 0.5348 s; the bob passes 0.1 rad of arc in about 0.1 / 2.9 s there).
   const auto root = build("pendulum_cartesian");
-  SimulationOptions o = tight(2.0, 0.01, 1e-8);
-  o.dynamicStateSelection = false;
-  ResultTable table;
-  auto model = compileModel(*root);
-  Simulation simulation(model, ParameterValues(model));
-  try {
-    simulation.run(o, table);
-    // If it survives, it must at least have lost accuracy; do not accept silence.
-    const auto x = table.series("x"), y = table.series("y");
-    double worst = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) worst = std::max(worst, std::fabs(std::hypot(x[i], y[i]) - 1.0));
-    ADD_FAILURE() << "expected a failure near the bottom; constraint error " << worst;
-  } catch (const SimulationError& e) {
-    EXPECT_GT(table.rows().size(), 10u);  // rows up to the failure are kept
-    EXPECT_LT(table.times().back(), 0.6);  // the first pass through the bottom is at T/4 = 0.535 s
-  }
+  const auto run = test_support::simulate(*root, tight(0.6, 0.01, 1e-9));
+  ASSERT_EQ(run.report.reselections.size(), 1u);
+  EXPECT_EQ(run.report.reselections[0].states, (std::vector<std::string>{"x", "vx"}));
+  const double quarter = 0.25 * 4.0 * std::sqrt(1.0 / 9.81) * models::completeEllipticK(std::sin(0.5));
+  EXPECT_GT(run.report.reselections[0].time, quarter - 0.06);
+  EXPECT_LT(run.report.reselections[0].time, quarter);
 }
 
 TEST(Simulation, MassSpringDamperMatchesTheAnalyticSolution) {
