@@ -37,17 +37,22 @@ TEST(Models, ResistorCurrentSourceGivesOhmsLaw) {
 }
 
 TEST(Models, TheResistorsCausalityDependsOnTheConnection) {
-  // Same component, two circuits: in one the resistor's current is computed from the voltage,
-  // in the other the voltage from the current (the unknown left after alias elimination).
-  const auto* voltage = models::findModel("resistor_voltage");
-  const auto* current = models::findModel("resistor_current");
-  const auto a = compileModel(*voltage->build({}));
-  const auto b = compileModel(*current->build({}));
-  // voltage-driven: resistor.v is an alias of the source voltage; current-driven: resistor.i is
-  bool vAlias = false, iAlias = false;
-  for (const auto& x : a->aliases) vAlias = vAlias || x.variable.name == "resistor.p.v" || x.variable.name == "resistor.v";
-  for (const auto& x : b->aliases) iAlias = iAlias || x.variable.name == "resistor.i";
-  EXPECT_TRUE(vAlias || iAlias);
+  // Same Resistor component, two circuits. The equation v = R i is solved for i when a
+  // voltage source sets v, and for v when a current source sets i: after index reduction
+  // the matching assigns Ohm's law to resistor.i in the first circuit and to resistor.v in
+  // the second (where i itself has become an alias of the source parameter).
+  auto solvedFor = [](const std::string& modelName) {
+    const auto* d = models::findModel(modelName);
+    const auto model = compileModel(*d->build({}));
+    for (std::size_t e = 0; e < model->system.equations.size(); ++e)
+      if (model->system.equations[e].description.rfind("Ohm's law", 0) == 0) {
+        const int v = model->matching.equationToVariable[e];
+        return v >= 0 ? model->system.variables[v].name : std::string("(unmatched)");
+      }
+    return std::string("(no Ohm's law equation)");
+  };
+  EXPECT_EQ(solvedFor("resistor_voltage"), "resistor.i");
+  EXPECT_EQ(solvedFor("resistor_current"), "resistor.v");
 }
 
 TEST(Models, PendulumSummaryReportsThePeriod) {
