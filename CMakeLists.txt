@@ -14,6 +14,11 @@ option(ACAUSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ACAUSIM_WERROR "Treat warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict false positives inside libstdc++ for "literal" + std::string
+# (GCC bug 105329); they are not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(ACAUSIM_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -25,6 +30,8 @@ endif()
 find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunlinsolklu sunlinsoldense sunmatrixsparse sunmatrixdense)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
 # ---- engine: knows nothing of mechanics ----
 add_library(acausim_engine
@@ -43,6 +50,7 @@ add_library(acausim_engine
   engine/transform/IndexReduction.cpp
   engine/compile/Tape.cpp
   engine/compile/SymbolicJacobian.cpp
+  engine/compile/EventExtraction.cpp
   engine/compile/CompiledModel.cpp
   engine/solve/ParameterValues.cpp
   engine/solve/Initialization.cpp
@@ -51,11 +59,12 @@ add_library(acausim_engine
   engine/solve/Simulation.cpp
   engine/io/CsvWriter.cpp
   engine/io/SummaryJson.cpp
+  engine/io/MatWriter.cpp
 )
 target_include_directories(acausim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(acausim_engine
   PUBLIC Threads::Threads
-  PRIVATE SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
+  PRIVATE PkgConfig::MATIO SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense Eigen3::Eigen)
 
 # ---- components: knows nothing of IDA ----

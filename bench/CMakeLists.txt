@@ -1,6 +1,7 @@
 # Google Benchmark programs (Debian: libbenchmark-dev). Skipped, with a note, where the
 # library is not installed. Run them through scripts/bench.sh, which also writes
 # bench/README.md from the results.
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "acausim: Google Benchmark not found; bench/ is not built")
@@ -10,3 +11,8 @@ endif()
 add_executable(acausim_engine_bench engine_bench.cpp)
 target_link_libraries(acausim_engine_bench PRIVATE acausim_models benchmark::benchmark)
 target_include_directories(acausim_engine_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Sweep throughput (--jobs 1 vs 2) and shared-model memory (issue 7): a plain program.
+add_executable(acausim_sweep_bench sweep_bench.cpp)
+target_link_libraries(acausim_sweep_bench PRIVATE acausim_models)
+target_include_directories(acausim_sweep_bench PRIVATE ${PROJECT_SOURCE_DIR})

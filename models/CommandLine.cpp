@@ -10,11 +10,13 @@
 #include <sstream>
 
 #include "engine/io/CsvWriter.h"
+#include "engine/io/MatWriter.h"
 #include "engine/io/SummaryJson.h"
 #include "engine/model/ModelError.h"
 #include "engine/solve/IntegratorLayout.h"
 #include "engine/solve/Initialization.h"
 #include "models/Registry.h"
+#include "models/SweepCommand.h"
 
 namespace acausim::models {
 
@@ -28,6 +30,9 @@ usage:
                                        elimination, differentiated equations, states, index,
                                        Jacobian nonzeros, parameters with defaults and units
   acausim run MODEL [options]          simulate and write results
+  acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume]
+                                       a batch of runs (see 'acausim sweep --help')
+  acausim sweep-merge DIR... --out DIR merge shard outputs into one summary
   acausim --help
 
 run options:
@@ -37,7 +42,8 @@ run options:
   --dt DT                output interval [s]
   --rtol R               relative tolerance
   --atol A               absolute tolerance (scaled by each variable's nominal value)
-  --out FILE.csv         results: a time column, then one column per variable
+  --out FILE.csv|.mat    results: a time column, then one column per variable (CSV), or
+                         the OpenModelica/Dymola result layout (.mat, MATLAB v4)
   --summary FILE.json    summary figures, parameter values and solver statistics
   --linear-solver klu|dense      linear solver inside IDA (default klu)
   --jacobian symbolic|fd         iteration matrix from the symbolic Jacobian (default) or
@@ -270,9 +276,19 @@ int commandRun(const std::vector<std::string>& args, std::ostream& out, std::ost
 
   ResultTable table;
   std::unique_ptr<CsvWriter> csv;
-  if (!a.out.empty()) csv = std::make_unique<CsvWriter>(a.out);
+  std::unique_ptr<MatWriter> mat;
+  const bool matFormat = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".mat";
+  if (!a.out.empty() && matFormat) {
+    std::vector<MatParameter> matParameters;
+    for (int p = 0; p < run.model->parameterCount(); ++p)
+      matParameters.push_back({run.model->system.parameters[p].name, values[p], run.model->system.parameters[p].description});
+    mat = std::make_unique<MatWriter>(a.out, matParameters);
+  } else if (!a.out.empty()) {
+    csv = std::make_unique<CsvWriter>(a.out);
+  }
   std::vector<ResultSink*> sinks{&table};
   if (csv) sinks.push_back(csv.get());
+  if (mat) sinks.push_back(mat.get());
   ResultFanOut fan(sinks);
   Simulation simulation(run.model, parameters);
   int status = 0;
@@ -286,12 +302,20 @@ int commandRun(const std::vector<std::string>& args, std::ostream& out, std::ost
     err << "acausim: " << definition.name << ": " << e.what() << "\n";
     if (!a.out.empty()) err << "acausim: " << table.rows().size() << " rows up to the failure are in " << a.out << "\n";
   }
+  if (mat) {  // written by the run's end(), also after a failure
+    if (!mat->error().empty()) {
+      err << "acausim: " << mat->error() << "\n";
+      status = 1;
+    }
+  }
   if (!a.summary.empty()) writeSummaryJson(a.summary, summary);
   if (!a.quiet && status == 0) {
     const SolverStatistics& st = summary.report.statistics;
     out << definition.name << ": simulated " << options.startTime << " .. " << summary.report.endTime << " s in "
         << st.wallSeconds * 1e3 << " ms; " << st.steps << " steps, " << st.residualEvaluations << " residual and "
-        << st.jacobianEvaluations << " Jacobian evaluations, " << st.stateReselections << " state re-selections\n";
+        << st.jacobianEvaluations << " Jacobian evaluations, " << st.stateReselections << " state re-selections, " << st.events
+        << " events\n";
+    if (summary.report.terminated) out << "  terminated at t = " << summary.report.endTime << ": " << summary.report.terminationReason << "\n";
     for (const auto& [k, v] : summary.figures) out << "  " << k << " = " << v << "\n";
     for (const auto& [k, v] : summary.flags) out << "  " << k << " = " << v << "\n";
   }
@@ -307,6 +331,8 @@ int runCommandLine(const std::vector<std::string>& args, std::ostream& out, std:
       return args.size() < 2 ? 2 : 0;
     }
     const std::string& command = args[1];
+    if (command == "sweep") return runSweepCommand(args, out, err);
+    if (command == "sweep-merge") return runSweepMergeCommand(args, out, err);
     for (const auto& a : args)
       if (a == "--help" || a == "-h") {
         out << kUsage;

@@ -8,7 +8,7 @@ namespace acausim::models {
 
 const std::vector<ModelDefinition>& registry() {
   static const std::vector<ModelDefinition> models = {
-      resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(),
+      resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(), bouncingBallModel(),
   };
   return models;
 }

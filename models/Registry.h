@@ -58,5 +58,6 @@ ModelDefinition massSpringDamperModel();
 ModelDefinition massChainModel();
 ModelDefinition chainModel();
 ModelDefinition fourbarModel();
+ModelDefinition bouncingBallModel();
 
 }  // namespace acausim::models

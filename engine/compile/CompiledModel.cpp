@@ -4,6 +4,7 @@
 #include <chrono>
 #include <unordered_map>
 
+#include "engine/compile/EventExtraction.h"
 #include "engine/expr/Transform.h"
 #include "engine/model/Flatten.h"
 #include "engine/transform/BalanceCheck.h"
@@ -16,6 +17,54 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 }  // namespace
+
+int CompiledModel::inputSlot(const ExpressionNode& leaf) const {
+  const int i = static_cast<int>(leaf.index);
+  switch (leaf.operation) {
+    case Operation::Variable: return i;
+    case Operation::Parameter: return parameterSlot(i);
+    case Operation::Time: return timeSlot();
+    case Operation::Discrete: return discreteSlot(i);
+    case Operation::PreVariable: return preVariableSlot(i);
+    case Operation::PreDiscrete: return preDiscreteSlot(i);
+    case Operation::Mode: return modeSlot(i);
+    case Operation::SampleFlag: return sampleSlot(i);
+    case Operation::Initial: return initialSlot();
+    default: return -1;
+  }
+}
+
+void CompiledModel::loadDiscreteState(std::vector<double>& work, const DiscreteState& s) const {
+  for (int d = 0; d < discreteCount(); ++d) work[discreteSlot(d)] = s.discretes[d];
+  for (int v = 0; v < variableCount() && v < static_cast<int>(s.preVariables.size()); ++v) work[preVariableSlot(v)] = s.preVariables[v];
+  for (int d = 0; d < discreteCount(); ++d) work[preDiscreteSlot(d)] = s.preDiscretes[d];
+  for (int k = 0; k < relationCount(); ++k) work[modeSlot(k)] = s.modes[k];
+  for (int k = 0; k < sampleCount(); ++k) work[sampleSlot(k)] = s.samples[k];
+  work[initialSlot()] = s.initial;
+}
+
+DiscreteState CompiledModel::initialDiscreteState(const std::vector<double>& variables, const std::vector<double>& parameters,
+                                                  double time) const {
+  DiscreteState s;
+  auto leafValue = [&](const ExpressionNode& n) -> double {
+    return n.operation == Operation::Parameter ? parameters[n.index] : 0.0;
+  };
+  for (const auto& d : system.discretes) s.discretes.push_back(acausim::evaluate(d.start, leafValue));
+  s.preDiscretes = s.discretes;
+  s.preVariables = variables;
+  s.samples.assign(sampleCount(), 0.0);
+  s.modes.assign(relationCount(), 0.0);
+  if (relationCount() > 0) {
+    std::vector<double> work;
+    crossingTape.initializeWork(work);
+    loadInputs(work, variables, parameters, time);
+    loadDiscreteState(work, s);
+    crossingTape.evaluate(work.data());
+    for (int k = 0; k < relationCount(); ++k)
+      s.modes[k] = relationHolds(events.relations[k].operation, work[crossingTape.outputs()[k]]) ? 1.0 : 0.0;
+  }
+  return s;
+}
 
 void CompiledModel::loadParametersAndTime(std::vector<double>& work, const std::vector<double>& parameters, double time) const {
   for (int p = 0; p < parameterCount(); ++p) work[parameterSlot(p)] = parameters[p];
@@ -80,6 +129,7 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
   model->variableOccurs.assign(model->variableCount(), false);
   for (const auto& row : model->structure.incidence)
     for (int v : row) model->variableOccurs[v] = true;
+  model->events = extractEvents(model->system);
   stats.indexReductionSeconds = secondsSince(clock);
 
   clock = std::chrono::steady_clock::now();
@@ -89,14 +139,7 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
 
   clock = std::chrono::steady_clock::now();
   const CompiledModel& m = *model;
-  auto slot = [&m](const ExpressionNode& leaf) {
-    switch (leaf.operation) {
-      case Operation::Variable: return static_cast<int>(leaf.index);
-      case Operation::Parameter: return m.parameterSlot(static_cast<int>(leaf.index));
-      case Operation::Time: return m.timeSlot();
-      default: return -1;
-    }
-  };
+  auto slot = [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); };
   {
     TapeBuilder b(model->inputCount(), slot);
     for (const auto& e : model->system.equations) b.addOutput(e.residual);
@@ -127,7 +170,26 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
         model->outputs.push_back({name, alias->second->variable.unit});
       }
     }
+    for (int d = 0; d < model->discreteCount(); ++d) {
+      b.addOutput(makeLeaf(Operation::Discrete, d));
+      model->outputs.push_back({model->system.discretes[d].name, model->system.discretes[d].unit});
+    }
     model->outputTape = b.build();
+  }
+  {
+    TapeBuilder b(model->inputCount(), slot);
+    for (const auto& r : model->events.relations) b.addOutput(r.crossing);
+    model->crossingTape = b.build();
+  }
+  {
+    TapeBuilder conditions(model->inputCount(), slot), actions(model->inputCount(), slot);
+    for (const auto& w : model->system.whens)
+      for (const auto& branch : w.branches) {
+        conditions.addOutput(branch.condition);
+        for (const auto& a : branch.actions) actions.addOutput(a.value);
+      }
+    model->conditionTape = conditions.build();
+    model->actionTape = actions.build();
   }
   stats.residualInstructions = model->residualTape.instructionCount();
   stats.jacobianInstructions = model->jacobianTape.instructionCount();

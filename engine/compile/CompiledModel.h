@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/compile/EventExtraction.h"
 #include "engine/compile/SymbolicJacobian.h"
 #include "engine/compile/Tape.h"
 #include "engine/model/Component.h"
@@ -34,6 +35,17 @@ struct CompileStatistics {
   double totalSeconds() const { return flattenSeconds + aliasSeconds + indexReductionSeconds + jacobianSeconds + tapeSeconds; }
 };
 
+/// The values that change only at events, as the tapes read them (plain data, one set per
+/// simulation): discrete variables, pre() values, relation modes, sample flags, initial().
+struct DiscreteState {
+  std::vector<double> discretes;
+  std::vector<double> preVariables;  // one per augmented variable
+  std::vector<double> preDiscretes;
+  std::vector<double> modes;         // one per event relation, 0 or 1
+  std::vector<double> samples;       // one per sample clock, 1 during its event instant
+  double initial = 0.0;              // 1 during the initialization event
+};
+
 /// A result column: a variable of the reduced system or an eliminated alias, by name.
 struct OutputColumn {
   std::string name;
@@ -51,12 +63,32 @@ struct CompiledModel {
   std::vector<JacobianEntry> jacobian;      // symbolic dF/dv entries
   std::vector<bool> variableOccurs;         // variable appears in some equation
 
-  // Input layout shared by all tapes: variables, then parameters, then time.
+  EventStructure events;                    // event relations and sample clocks
+
+  // Input layout shared by all tapes: variables, parameters, time, then the event inputs
+  // (discretes, pre(variables), pre(discretes), modes, sample flags, initial()).
   int variableCount() const { return static_cast<int>(system.variables.size()); }
   int parameterCount() const { return static_cast<int>(system.parameters.size()); }
+  int discreteCount() const { return static_cast<int>(system.discretes.size()); }
+  int relationCount() const { return static_cast<int>(events.relations.size()); }
+  int sampleCount() const { return static_cast<int>(events.samples.size()); }
+  bool hasEvents() const { return relationCount() > 0 || sampleCount() > 0 || !system.whens.empty(); }
   int parameterSlot(int p) const { return variableCount() + p; }
   int timeSlot() const { return variableCount() + parameterCount(); }
-  int inputCount() const { return timeSlot() + 1; }
+  int discreteSlot(int d) const { return timeSlot() + 1 + d; }
+  int preVariableSlot(int v) const { return discreteSlot(discreteCount()) + v; }
+  int preDiscreteSlot(int d) const { return preVariableSlot(variableCount()) + d; }
+  int modeSlot(int k) const { return preDiscreteSlot(discreteCount()) + k; }
+  int sampleSlot(int k) const { return modeSlot(relationCount()) + k; }
+  int initialSlot() const { return sampleSlot(sampleCount()); }
+  int inputCount() const { return initialSlot() + 1; }
+  /// The tape input slot of a leaf, or -1.
+  int inputSlot(const ExpressionNode& leaf) const;
+  /// Writes the event inputs into a work array.
+  void loadDiscreteState(std::vector<double>& work, const DiscreteState& state) const;
+  /// The discrete state at the start: discretes at their start values, modes from the
+  /// relations at the given variable values, pre() equal to the values.
+  DiscreteState initialDiscreteState(const std::vector<double>& variables, const std::vector<double>& parameters, double time) const;
   /// Writes parameter values and time into a tape work array (any of the three tapes).
   void loadParametersAndTime(std::vector<double>& work, const std::vector<double>& parameters, double time) const;
   /// Writes all variable values too (size variableCount()).
@@ -69,6 +101,9 @@ struct CompiledModel {
   Tape residualTape;                        // outputs: one residual per equation
   Tape jacobianTape;                        // outputs: one value per jacobian entry
   Tape outputTape;                          // outputs: one value per output column
+  Tape crossingTape;                        // outputs: zero-crossing function of each relation
+  Tape conditionTape;                       // outputs: every when-branch condition, in order
+  Tape actionTape;                          // outputs: every action value, in order
   std::vector<OutputColumn> outputs;
   CompileStatistics statistics;
 };

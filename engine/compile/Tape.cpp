@@ -46,17 +46,17 @@ int TapeBuilder::slotOf(const Expression& root) {
         slot = it->second;
         break;
       }
-      case Operation::Variable:
-      case Operation::Parameter:
-      case Operation::Time: {
-        slot = inputSlot_(*node);
-        if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
-        break;
-      }
       case Operation::Symbol:
-      case Operation::Derivative: throw std::logic_error("TapeBuilder: unflattened expression");
+      case Operation::Derivative:
+      case Operation::Pre:
+      case Operation::Sample: throw std::logic_error("TapeBuilder: unflattened expression");
       case Operation::NoEvent: slot = memo_.at(node->arguments[0].get()); break;  // identity for evaluation
       default: {
+        if (node->arguments.empty()) {  // Variable, Parameter, Time, Discrete, Mode, ...: an input
+          slot = inputSlot_(*node);
+          if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
+          break;
+        }
         int s[3] = {0, 0, 0};
         for (std::size_t i = 0; i < node->arguments.size(); ++i) s[i] = memo_.at(node->arguments[i].get());
         auto key = std::make_tuple(static_cast<int>(node->operation), s[0], s[1], s[2]);

@@ -19,6 +19,15 @@ Expression Differentiator::operator()(const Expression& e) {
     case Operation::Time: r = seed_(n); break;
     case Operation::Derivative:
       throw std::logic_error("Differentiator: der() must be flattened into a derivative variable first");
+    // piecewise constant between events: zero derivative
+    case Operation::Pre:
+    case Operation::Sample:
+    case Operation::Initial:
+    case Operation::Discrete:
+    case Operation::PreVariable:
+    case Operation::PreDiscrete:
+    case Operation::Mode:
+    case Operation::SampleFlag: r = constant(0.0); break;
     case Operation::Add: r = d(0) + d(1); break;
     case Operation::Subtract: r = d(0) - d(1); break;
     case Operation::Multiply: r = d(0) * a[1] + a[0] * d(1); break;
@@ -83,7 +92,13 @@ Expression timeDerivative(const Expression& e, const std::function<Expression(st
     switch (leaf.operation) {
       case Operation::Variable: return derivativeOfVariable(leaf.index);
       case Operation::Time: return constant(1.0);
-      case Operation::Parameter: return constant(0.0);
+      case Operation::Parameter:
+      case Operation::Discrete:
+      case Operation::PreVariable:
+      case Operation::PreDiscrete:
+      case Operation::Mode:
+      case Operation::SampleFlag:
+      case Operation::Initial: return constant(0.0);
       default: throw std::logic_error("timeDerivative: unexpected leaf (symbols must be flattened first)");
     }
   });

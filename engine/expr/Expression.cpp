@@ -54,6 +54,14 @@ OperationInfo info(Operation operation) {
     case Operation::Or: return {"or", 2};
     case Operation::Not: return {"not", 1};
     case Operation::NoEvent: return {"noEvent", 1};
+    case Operation::Pre: return {"pre", 1};
+    case Operation::Sample: return {"sample", 2};
+    case Operation::Initial: return {"initial", 0};
+    case Operation::Discrete: return {"discrete", 0};
+    case Operation::PreVariable: return {"preVariable", 0};
+    case Operation::PreDiscrete: return {"preDiscrete", 0};
+    case Operation::Mode: return {"mode", 0};
+    case Operation::SampleFlag: return {"sampleFlag", 0};
   }
   return {"?", 0};
 }
@@ -149,7 +157,7 @@ Expression makeNode(Operation operation, std::vector<Expression> arguments) {
   const int arity = operationArity(operation);
   if (arity == 0 || static_cast<int>(arguments.size()) != arity)
     throw std::logic_error(std::string("makeNode: wrong argument count for ") + operationName(operation));
-  bool allConstant = operation != Operation::Derivative;
+  bool allConstant = operation != Operation::Derivative && operation != Operation::Pre && operation != Operation::Sample;
   for (const auto& a : arguments) allConstant = allConstant && a.isConstant();
   if (allConstant) {
     double x[3] = {0, 0, 0};
@@ -200,6 +208,20 @@ Expression ifThenElse(const Expression& condition, const Expression& a, const Ex
 }
 Expression noEvent(const Expression& x) { return makeNode(Operation::NoEvent, {x}); }
 Expression der(const Expression& x) { return makeNode(Operation::Derivative, {x}); }
+Expression pre(const Expression& variable) { return makeNode(Operation::Pre, {variable}); }
+Expression sample(const Expression& start, const Expression& interval) { return makeNode(Operation::Sample, {start, interval}); }
+Expression initial() { return makeLeaf(Operation::Initial, -1); }
+Expression logistic(const Expression& x, const Expression& offset, const Expression& decay) {
+  // Overflow-free: for z < 0 use e^z / (1 + e^z). Both branches are the same function, so
+  // the branch choice needs no event; neither branch nor its derivative overflows to
+  // inf/inf for large |z|, as the plain form's derivative does once |z| > ~709.
+  const Expression z = decay * (x - offset);
+  return ifThenElse(noEvent(z >= 0.0), 1.0 / (1.0 + exp(-z)), exp(z) / (1.0 + exp(z)));
+}
+Expression smoothStep(const Expression& x, const Expression& width) {
+  const Expression s = noEvent(min(max(x / width, 0.0), 1.0));
+  return s * s * (3.0 - 2.0 * s);
+}
 
 Equation operator==(const Expression& lhs, const Expression& rhs) { return Equation{lhs, rhs}; }
 
@@ -238,9 +260,20 @@ void print(std::ostream& out, const Expression& e, const LeafNamer& namer, int b
       return;
     }
     case Operation::Time: out << "time"; return;
+    case Operation::Initial: out << "initial()"; return;
     case Operation::Symbol:
     case Operation::Variable:
-    case Operation::Parameter: out << namer(n); return;
+    case Operation::Parameter:
+    case Operation::Discrete:
+    case Operation::Mode:
+    case Operation::SampleFlag: out << namer(n); return;
+    case Operation::PreVariable:
+    case Operation::PreDiscrete: {
+      ExpressionNode base = n;
+      base.operation = n.operation == Operation::PreVariable ? Operation::Variable : Operation::Discrete;
+      out << "pre(" << namer(base) << ")";
+      return;
+    }
     default: break;
   }
   const int p = precedence(n.operation);

@@ -59,6 +59,15 @@ enum class Operation : std::uint8_t {
   Not,
   // marks a sub-expression whose relations must not generate events
   NoEvent,
+  // ---- hybrid (events) ----
+  Pre,          // pre(v): value of v just before the current event (pre-flatten: 1 argument)
+  Sample,       // sample(start, interval): true at start + k*interval (pre-flatten: 2 arguments)
+  Initial,      // initial(): true during the initialization event only (leaf)
+  Discrete,     // leaf: index = flat discrete-variable index (changes only at events)
+  PreVariable,  // leaf: pre() of flat variable `index`
+  PreDiscrete,  // leaf: pre() of flat discrete variable `index`
+  Mode,         // leaf: value (0/1) of event-generating relation `index`, frozen between events
+  SampleFlag,   // leaf: 1 during the event instant of sample clock `index`, else 0
 };
 
 /// Printable name of an operation ("sin", "+", ...).
@@ -152,6 +161,17 @@ Expression noEvent(const Expression& x);
 
 /// Time derivative of any expression; `der(x)` on a variable is the usual case.
 Expression der(const Expression& x);
+
+/// The value of a variable (continuous or discrete) just before the current event.
+Expression pre(const Expression& variable);
+/// A clock for when-conditions: true at the instants start + k*interval, k = 0, 1, ...
+Expression sample(const Expression& start, const Expression& interval);
+/// True during the initialization of a simulation only (for `when initial()`).
+Expression initial();
+/// 1/(1 + e^(-decay (x - offset))): the thesis's smooth switch (appendix D.2), event-free.
+Expression logistic(const Expression& x, const Expression& offset, const Expression& decay);
+/// C1-smooth step from 0 (x <= 0) to 1 (x >= width): 3s^2 - 2s^3 with s = x/width, event-free.
+Expression smoothStep(const Expression& x, const Expression& width);
 
 /// An equation lhs = rhs, written in models as `lhs == rhs`.
 struct Equation {

@@ -9,7 +9,7 @@ namespace acausim {
 
 namespace {
 bool isRewritable(Operation op) {
-  return operationArity(op) == 0 || op == Operation::Derivative;
+  return operationArity(op) == 0 || op == Operation::Derivative || op == Operation::Pre;
 }
 }  // namespace
 
@@ -51,7 +51,8 @@ double evaluateMemo(const Expression& e, const LeafValue& leafValue, std::unorde
   double value;
   if (n.operation == Operation::Constant) {
     value = n.value;
-  } else if (n.arguments.empty() || n.operation == Operation::Derivative) {
+  } else if (n.arguments.empty() || n.operation == Operation::Derivative || n.operation == Operation::Pre ||
+             n.operation == Operation::Sample) {
     value = leafValue(n);
   } else {
     double x[3] = {0, 0, 0};

@@ -47,6 +47,7 @@ std::string summaryJson(const RunSummary& s) {
                  {"linear_solver_setups", st.linearSolverSetups},
                  {"state_reselections", st.stateReselections},
                  {"restarts", st.restarts},
+                 {"events", st.events},
                  {"initialization_iterations", st.initializationIterations},
                  {"integrator_unknowns", st.integratorUnknowns},
                  {"jacobian_nonzeros", st.jacobianNonzeros},
@@ -57,6 +58,11 @@ std::string summaryJson(const RunSummary& s) {
   for (const auto& r : s.report.reselections) reselections.push_back({{"time", r.time}, {"states", r.states}});
   j["state_reselections"] = reselections;
   j["end_time"] = s.report.endTime;
+  j["terminated"] = s.report.terminated;
+  if (s.report.terminated) j["termination_reason"] = s.report.terminationReason;
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& e : s.report.events) events.push_back({{"time", e.time}, {"event", e.description}});
+  j["events"] = events;
   return j.dump(2) + "\n";
 }
 

@@ -67,6 +67,8 @@ void Component::checkNewName(const std::string& name) const {
     if (v.name == name) throw ModelDefinitionError("'" + prefix() + name + "' is declared twice");
   for (const auto& p : parameters_)
     if (p.name == name) throw ModelDefinitionError("'" + prefix() + name + "' is declared twice");
+  for (const auto& d : discretes_)
+    if (d.name == name) throw ModelDefinitionError("'" + prefix() + name + "' is declared twice");
 }
 
 Expression Component::declareVariable(const std::string& name, VariableOptions options, bool flow, bool inConnector) {
@@ -88,6 +90,29 @@ Expression Component::parameter(const std::string& name, Expression defaultValue
   parameters_.push_back({id, name, std::move(defaultValue), std::move(options)});
   return makeLeaf(Operation::Symbol, id);
 }
+
+Expression Component::discrete(const std::string& name, Expression start, std::string unit, std::string description) {
+  checkNewName(name);
+  for (const auto& d : discretes_)
+    if (d.name == name) throw ModelDefinitionError("'" + prefix() + name + "' is declared twice");
+  const std::int64_t id = newSymbolId();
+  discretes_.push_back({id, name, std::move(start), std::move(unit), std::move(description)});
+  return makeLeaf(Operation::Symbol, id);
+}
+
+Component::WhenBuilder Component::when(const Expression& condition, std::vector<WhenAction> actions, std::string description) {
+  whens_.push_back({{{condition, std::move(actions)}}, std::move(description)});
+  return WhenBuilder(*this, whens_.size() - 1);
+}
+
+Component::WhenBuilder& Component::WhenBuilder::elsewhen(const Expression& condition, std::vector<WhenAction> actions) {
+  owner_.whens_[index_].branches.push_back({condition, std::move(actions)});
+  return *this;
+}
+
+WhenAction assign(const Expression& discrete, const Expression& value) { return {WhenAction::Kind::Assign, discrete, value, ""}; }
+WhenAction reinit(const Expression& variable, const Expression& value) { return {WhenAction::Kind::Reinit, variable, value, ""}; }
+WhenAction terminate(std::string message) { return {WhenAction::Kind::Terminate, constant(0.0), constant(0.0), std::move(message)}; }
 
 void Component::equation(const Equation& equation, std::string description) {
   equations_.push_back({equation, std::move(description)});

@@ -75,6 +75,42 @@ struct EquationDeclaration {
   std::string description;
 };
 
+/// A discrete-valued variable: constant between events, changed only by when-clauses.
+struct DiscreteDeclaration {
+  std::int64_t symbol;
+  std::string name;
+  Expression start;  // parameter expression
+  std::string unit;
+  std::string description;
+};
+
+/// One action of a when-clause branch (Modelica: `x := value`, `reinit(x, value)`,
+/// `terminate(message)`).
+struct WhenAction {
+  enum class Kind { Assign, Reinit, Terminate };
+  Kind kind;
+  Expression target;  // the discrete variable (Assign) or the state (Reinit)
+  Expression value;
+  std::string message;  // Terminate
+};
+/// `discrete := value` when the branch fires.
+WhenAction assign(const Expression& discrete, const Expression& value);
+/// Restart the state `variable` at `value` when the branch fires.
+WhenAction reinit(const Expression& variable, const Expression& value);
+/// End the simulation normally, with this reason, when the branch fires.
+WhenAction terminate(std::string message);
+
+/// when c1 then a1 elsewhen c2 then a2 ... end when: a branch fires when its condition
+/// becomes true (rising edge) and no earlier branch fires at the same instant.
+struct WhenDeclaration {
+  struct Branch {
+    Expression condition;
+    std::vector<WhenAction> actions;
+  };
+  std::vector<Branch> branches;
+  std::string description;
+};
+
 struct ConnectionDeclaration {
   const Connector* a;
   const Connector* b;
@@ -101,6 +137,20 @@ class Component {
   Expression parameter(const std::string& name, Expression defaultValue, ParameterOptions options = {});
   /// Adds an equation `lhs == rhs`; the description is shown in errors and `describe`.
   void equation(const Equation& equation, std::string description = "");
+  /// Declares a discrete-valued variable (real, integer or boolean as 0/1) with its start.
+  Expression discrete(const std::string& name, Expression start = 0.0, std::string unit = "", std::string description = "");
+  /// Adds `when condition then actions`; returns the clause so that elsewhen() can extend it.
+  class WhenBuilder {
+   public:
+    WhenBuilder& elsewhen(const Expression& condition, std::vector<WhenAction> actions);
+
+   private:
+    friend class Component;
+    WhenBuilder(Component& owner, std::size_t index) : owner_(owner), index_(index) {}
+    Component& owner_;
+    std::size_t index_;
+  };
+  WhenBuilder when(const Expression& condition, std::vector<WhenAction> actions, std::string description = "");
   /// Declares a connector owned by this component.
   Connector& connector(const std::string& name, const std::string& type);
   /// Connects two connectors of this component or of its direct sub-components.
@@ -118,6 +168,8 @@ class Component {
   const std::vector<VariableDeclaration>& variables() const { return variables_; }
   const std::vector<ParameterDeclaration>& parameters() const { return parameters_; }
   const std::vector<EquationDeclaration>& equations() const { return equations_; }
+  const std::vector<DiscreteDeclaration>& discretes() const { return discretes_; }
+  const std::vector<WhenDeclaration>& whens() const { return whens_; }
   const std::vector<std::unique_ptr<Connector>>& connectors() const { return connectors_; }
   const std::vector<ConnectionDeclaration>& connections() const { return connections_; }
   const std::vector<std::unique_ptr<Component>>& children() const { return children_; }
@@ -133,6 +185,8 @@ class Component {
   std::vector<VariableDeclaration> variables_;
   std::vector<ParameterDeclaration> parameters_;
   std::vector<EquationDeclaration> equations_;
+  std::vector<DiscreteDeclaration> discretes_;
+  std::vector<WhenDeclaration> whens_;
   std::vector<std::unique_ptr<Connector>> connectors_;
   std::vector<ConnectionDeclaration> connections_;
   std::vector<std::unique_ptr<Component>> children_;

@@ -31,6 +31,10 @@ LeafNamer FlatSystem::namer() const {
       return variables[n.index].name;
     if (n.operation == Operation::Parameter && n.index >= 0 && n.index < static_cast<std::int64_t>(parameters.size()))
       return parameters[n.index].name;
+    if (n.operation == Operation::Discrete && n.index >= 0 && n.index < static_cast<std::int64_t>(discretes.size()))
+      return discretes[n.index].name;
+    if (n.operation == Operation::Mode) return "relation#" + std::to_string(n.index);
+    if (n.operation == Operation::SampleFlag) return "sample#" + std::to_string(n.index);
     std::string unknown = std::to_string(n.index);
     return unknown.insert(0, 1, '?');  // (not "?" + ...: GCC 12 -Wrestrict false positive)
   };

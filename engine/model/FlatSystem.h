@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/expr/Expression.h"
+#include "engine/model/Component.h"
 #include "engine/model/VariableOptions.h"
 
 namespace acausim {
@@ -47,6 +48,32 @@ struct FlatEquation {
   int differentiatedFrom = -1;  // set by index reduction: this is d/dt of equations[differentiatedFrom]
 };
 
+struct FlatDiscrete {
+  std::string name;
+  std::string component;
+  std::string unit;
+  std::string description;
+  Expression start;  // parameter expression
+};
+
+/// A flattened when-clause: conditions and action values are flat expressions; targets are
+/// indices (Assign: into discretes; Reinit: into variables).
+struct FlatWhen {
+  struct Action {
+    WhenAction::Kind kind;
+    int target = -1;
+    Expression value;
+    std::string message;
+  };
+  struct Branch {
+    Expression condition;
+    std::vector<Action> actions;
+  };
+  std::vector<Branch> branches;
+  std::string component;
+  std::string description;  // "when h <= 0" or the user's text
+};
+
 /// Equation and variable counts of one component, for the balance report.
 struct ComponentCount {
   std::string path;
@@ -59,6 +86,8 @@ struct FlatSystem {
   std::vector<FlatVariable> variables;
   std::vector<FlatParameter> parameters;
   std::vector<FlatEquation> equations;
+  std::vector<FlatDiscrete> discretes;
+  std::vector<FlatWhen> whens;
   std::vector<ComponentCount> components;
 
   /// der(variables[v]), created (named "der(...)") if it does not exist yet.

@@ -39,7 +39,13 @@ class Flattener {
       if (containsLeaf(v.start, Operation::Variable))
         throw ModelDefinitionError("start value of '" + v.name + "' depends on a variable; start values may depend only on parameters");
     }
+    for (std::size_t i = 0; i < discreteStarts_.size(); ++i) {
+      flat_.discretes[i].start = substitution(discreteStarts_[i]);
+      if (containsLeaf(flat_.discretes[i].start, Operation::Variable) || containsLeaf(flat_.discretes[i].start, Operation::Discrete))
+        throw ModelDefinitionError("start value of discrete '" + flat_.discretes[i].name + "' may depend only on parameters");
+    }
     equations(root_, substitution);
+    whens(root_, substitution);
     connections(root_);
     return std::move(flat_);
   }
@@ -78,6 +84,16 @@ class Flattener {
       flat_.parameters.push_back(p);
       parameterDefaults_.push_back(d.value);
     }
+    for (const auto& d : c.discretes()) {
+      FlatDiscrete q;
+      q.name = c.prefix() + d.name;
+      q.component = c.path();
+      q.unit = d.unit;
+      q.description = d.description;
+      symbols_[d.symbol] = {Operation::Discrete, static_cast<int>(flat_.discretes.size())};
+      flat_.discretes.push_back(q);
+      discreteStarts_.push_back(d.start);
+    }
     count.equations = static_cast<int>(c.equations().size());
     flat_.components.push_back(count);
     for (const auto& child : c.children()) declare(*child);
@@ -90,6 +106,13 @@ class Flattener {
         throw ModelDefinitionError(
             "an equation uses a variable that is not declared in this model (a symbol of another model instance?)");
       return makeLeaf(found->second.kind, found->second.index);
+    }
+    if (e.operation() == Operation::Pre) {
+      const Expression inner = (*substitution_)(e.argument(0));
+      if (inner.operation() == Operation::Variable) return makeLeaf(Operation::PreVariable, inner.index());
+      if (inner.operation() == Operation::Discrete) return makeLeaf(Operation::PreDiscrete, inner.index());
+      if (inner.operation() == Operation::Parameter || inner.isConstant()) return inner;
+      throw ModelDefinitionError("pre() takes a variable, not an expression: pre(" + flat_.text(inner) + ")");
     }
     if (e.operation() == Operation::Derivative) {
       const Expression inner = (*substitution_)(e.argument(0));
@@ -109,6 +132,40 @@ class Flattener {
       flat_.equations.push_back(e);
     }
     for (const auto& child : c.children()) equations(*child, substitution);
+  }
+
+  void whens(const Component& c, Substitution& substitution) {
+    for (const auto& w : c.whens()) {
+      FlatWhen f;
+      f.component = c.path();
+      for (const auto& b : w.branches) {
+        FlatWhen::Branch branch;
+        branch.condition = substitution(b.condition);
+        for (const auto& a : b.actions) {
+          FlatWhen::Action action;
+          action.kind = a.kind;
+          action.message = a.message;
+          action.value = substitution(a.value);
+          if (a.kind != WhenAction::Kind::Terminate) {
+            const Expression target = substitution(a.target);
+            const Operation wanted = a.kind == WhenAction::Kind::Assign ? Operation::Discrete : Operation::Variable;
+            if (target.operation() != wanted)
+              throw ModelDefinitionError(std::string(a.kind == WhenAction::Kind::Assign ? "an assignment" : "reinit()") + " in a when-clause of '" +
+                                         (c.path().empty() ? "(model)" : c.path()) + "' must target a " +
+                                         (wanted == Operation::Discrete ? "discrete variable" : "continuous variable (a state)") +
+                                         ", not " + flat_.text(target));
+            action.target = static_cast<int>(target.index());
+          }
+          branch.actions.push_back(action);
+        }
+        f.branches.push_back(branch);
+      }
+      f.description = "when " + flat_.text(f.branches.front().condition);
+      for (std::size_t i = 1; i < f.branches.size(); ++i) f.description += " elsewhen " + flat_.text(f.branches[i].condition);
+      if (!w.description.empty()) f.description = w.description + ": " + f.description;
+      flat_.whens.push_back(f);
+    }
+    for (const auto& child : c.children()) whens(*child, substitution);
   }
 
   Expression member(const Connector& k, std::size_t i) {
@@ -197,6 +254,7 @@ class Flattener {
   std::unordered_map<std::int64_t, SymbolTarget> symbols_;
   std::vector<Expression> parameterDefaults_;
   std::vector<std::optional<Expression>> startValues_;
+  std::vector<Expression> discreteStarts_;
   Substitution* substitution_ = nullptr;
 };
 

@@ -26,18 +26,26 @@ std::vector<double> startValues(const CompiledModel& model, const std::vector<do
 }
 
 InitializationResult initializeConsistently(const CompiledModel& model, const std::vector<double>& parameters,
-                                            double startTime, const InitializationOptions& options) {
+                                            double startTime, const InitializationOptions& options, const InitializationPoint& point) {
   const int n = model.variableCount();
   const int m = static_cast<int>(model.system.equations.size());
-  const std::vector<double> start = startValues(model, parameters);
+  const std::vector<double> start = point.values ? *point.values : startValues(model, parameters);
   std::vector<int> fixed;
-  for (int v = 0; v < n; ++v)
-    if (model.system.variables[v].fixed) fixed.push_back(v);
+  if (point.hold) {
+    fixed = *point.hold;
+  } else {
+    for (int v = 0; v < n; ++v)
+      if (model.system.variables[v].fixed) fixed.push_back(v);
+  }
   const int rows = m + static_cast<int>(fixed.size());
 
   std::vector<double> residualWork, jacobianWork;
   model.residualTape.initializeWork(residualWork);
   model.jacobianTape.initializeWork(jacobianWork);
+  if (point.discreteState) {
+    model.loadDiscreteState(residualWork, *point.discreteState);
+    model.loadDiscreteState(jacobianWork, *point.discreteState);
+  }
   auto setInputs = [&](std::vector<double>& w, const std::vector<double>& x) { model.loadInputs(w, x, parameters, startTime); };
   std::vector<double> x = start;
   std::vector<double> scale(n);
@@ -120,7 +128,9 @@ InitializationResult initializeConsistently(const CompiledModel& model, const st
     });
     std::ostringstream s;
     s.precision(6);
-    s << "initialization failed: no consistent initial point found after " << iteration
+    s << (point.hold ? "re-initialization at an event failed at t = " + std::to_string(startTime) + ": no consistent point found after "
+                     : std::string("initialization failed: no consistent initial point found after "))
+      << iteration
       << " Gauss-Newton iterations (largest residual " << rNorm << "). Conditions that could not be met:";
     for (int k = 0; k < std::min(rows, 5); ++k) {
       const int c = order[k];

@@ -31,9 +31,18 @@ struct InitializationOptions {
 /// Start values of all variables (0 where none is declared).
 std::vector<double> startValues(const CompiledModel& model, const std::vector<double>& parameters);
 
+/// What the conditions are: by default the variables' start values and fixed flags; at an
+/// event, the values at the event as guesses with the integrator's states held.
+struct InitializationPoint {
+  const DiscreteState* discreteState = nullptr;   // event inputs (modes, discretes, pre)
+  const std::vector<double>* values = nullptr;    // guesses for every variable (replaces start values)
+  const std::vector<int>* hold = nullptr;         // variables held at `values` (replaces fixed starts)
+};
+
 /// Throws InitializationError naming the equations that could not be satisfied, their
 /// residuals, and the fixed start values that were imposed.
 InitializationResult initializeConsistently(const CompiledModel& model, const std::vector<double>& parameters,
-                                            double startTime, const InitializationOptions& options = {});
+                                            double startTime, const InitializationOptions& options = {},
+                                            const InitializationPoint& point = {});
 
 }  // namespace acausim

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/expr/Transform.h"
 #include "engine/model/ModelError.h"
 #include "engine/solve/Initialization.h"
 #include "engine/solve/IntegratorLayout.h"
@@ -306,6 +307,7 @@ struct Simulation::Impl {
     }
     check(IDASetLinearSolver(ida, linearSolver, matrix), "IDASetLinearSolver");
     check(IDASetJacFn(ida, &Impl::jacobianCallback), "IDASetJacFn");
+    if (model->relationCount() > 0) check(IDARootInit(ida, model->relationCount(), &Impl::rootCallback), "IDARootInit");
     colours = colourColumns(layout, n);
   }
 
@@ -393,6 +395,287 @@ struct Simulation::Impl {
     return m.str();
   }
 
+  // ---------------------------------------------------------------- run state
+  SimulationReport report;
+  DiscreteState discrete;
+  std::vector<double> crossingWork, conditionWork, actionWork;
+  std::vector<double> conditionPre;  // each when-branch condition's value before the current instant
+  std::vector<long> clockTicks;      // index of each sample clock's next tick
+  std::vector<double> clockStart, clockInterval;
+  long outputIndex = 0;
+  bool checkSelection = false;
+  bool terminated = false;
+  double terminationTime = 0.0;
+  std::vector<double> eventTimes;    // recent event times, for the chattering guard
+
+  std::vector<std::vector<double>*> workArrays() {
+    return {&residualWork, &jacobianWork, &outputWork, &crossingWork, &conditionWork, &actionWork};
+  }
+  void loadDiscreteEverywhere() {
+    for (auto* w : workArrays()) model->loadDiscreteState(*w, discrete);
+  }
+  double outputTime(long k) const {
+    return std::min(options.startTime + static_cast<double>(k) * options.outputInterval, options.endTime);
+  }
+
+  static int rootCallback(sunrealtype t, N_Vector yy, N_Vector yyp, sunrealtype* g, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      self->scatter(self->crossingWork, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp));
+      self->model->crossingTape.evaluate(self->crossingWork.data());
+      self->model->crossingTape.gatherOutputs(self->crossingWork.data(), g);
+      return 0;
+    } catch (const std::exception& e) {
+      self->callbackError = e.what();
+      return -1;
+    }
+  }
+
+  // Sample clocks: start + k*interval with parameter-valued start and interval.
+  void initializeClocks(double t0) {
+    clockTicks.assign(model->sampleCount(), 0);
+    clockStart.clear();
+    clockInterval.clear();
+    for (const auto& c : model->events.samples) {
+      auto value = [&](const Expression& e) {
+        return acausim::evaluate(e, [&](const ExpressionNode& n) { return n.operation == Operation::Parameter ? parameters[n.index] : 0.0; });
+      };
+      const double start = value(c.start), interval = value(c.interval);
+      if (!(interval > 0)) throw ParameterError(c.text + ": the interval must be positive");
+      clockStart.push_back(start);
+      clockInterval.push_back(interval);
+    }
+    for (int k = 0; k < model->sampleCount(); ++k)
+      while (clockTime(k) < t0 - 1e-12 * std::max(1.0, std::fabs(t0))) ++clockTicks[k];
+  }
+  double clockTime(int k) const { return clockStart[k] + static_cast<double>(clockTicks[k]) * clockInterval[k]; }
+  double nextClockTime() const {
+    double next = INFINITY;
+    for (int k = 0; k < model->sampleCount(); ++k) next = std::min(next, clockTime(k));
+    return next;
+  }
+  bool clockDue(double t) const {
+    return model->sampleCount() > 0 && nextClockTime() <= t + 1e-12 * std::max(1.0, std::fabs(t));
+  }
+  void updateStopTime(double) {
+    double stop = nextClockTime();
+    if (options.stopAtOutputTimes && outputIndex >= 0) stop = std::min(stop, outputTime(outputIndex));
+    setStopTime(stop);
+  }
+
+  void emitDueRows(double t, ResultSink& sink) {
+    while (outputIndex >= 0 && outputTime(outputIndex) <= t + 1e-12 * std::max(1.0, std::fabs(t))) {
+      const double to = outputTime(outputIndex);
+      emitRow(std::min(to, t), sink);
+      if (to >= options.endTime) {
+        outputIndex = -1;
+        break;
+      }
+      ++outputIndex;
+    }
+    updateStopTime(t);
+  }
+
+  void restartIntegrator(double t) {
+    SolverStatistics sofar;
+    harvestStatistics(sofar);
+    accumulated = sofar;
+    startIntegrator(t);
+  }
+
+  // Dynamic state selection: re-select when a level's quality falls below the threshold
+  // (or unconditionally when `force`); true if the layout changed.
+  bool reselectIfBetter(double t, bool force) {
+    jacobianAtCurrentPoint(t);
+    if (!force) {
+      const std::vector<double> quality = stateSelectionQuality(*model, layout.selection, jacobianValues);
+      bool degenerate = false;
+      for (double q : quality) degenerate = degenerate || q < options.reselectionThreshold;
+      if (!degenerate) return false;
+    }
+    structure::DummySelection fresh = selectStates(*model, jacobianValues);
+    if (fresh.isDifferential == layout.selection.isDifferential) return false;
+    if (ida) {
+      SolverStatistics sofar;
+      harvestStatistics(sofar);
+      accumulated = sofar;
+    }
+    layout = makeIntegratorLayout(*model, std::move(fresh));
+    report.reselections.push_back({t, stateNames(*model, layout)});
+    ++accumulated.stateReselections;
+    return true;
+  }
+
+  std::vector<double> evaluateEventTape(const Tape& tape, std::vector<double>& work, double t) {
+    copyVariables(residualWork, work);
+    setCommonInputs(work, t);
+    model->loadDiscreteState(work, discrete);
+    tape.evaluate(work.data());
+    std::vector<double> out(tape.outputs().size());
+    tape.gatherOutputs(work.data(), out.data());
+    return out;
+  }
+
+  std::vector<double> currentVariables() const {
+    return std::vector<double>(residualWork.begin(), residualWork.begin() + model->variableCount());
+  }
+
+  void logEvent(double t, std::string text) { report.events.push_back({t, std::move(text)}); }
+
+  // Modelica's event iteration at time t (MLS §8.6): update the relations that crossed,
+  // fire the when-branches whose conditions rose, apply their assignments and reinits,
+  // re-solve the algebraic part with the states held, and repeat until nothing changes.
+  void handleEvent(double t, const std::vector<int>* roots, bool initialEvent, ResultSink& sink) {
+    const int relations = model->relationCount();
+    const bool clockTick = clockDue(t);
+    if (!initialEvent) {
+      guardAgainstChattering(t, roots);
+      emitRow(t, sink, false);  // the row just before the event (left limit)
+    }
+    discrete.preVariables = currentVariables();
+    discrete.preDiscretes = discrete.discretes;
+    std::vector<char> crossed(relations, 0);
+    if (roots)
+      for (int k = 0; k < relations; ++k) {
+        if ((*roots)[k] == 0) continue;
+        const Operation op = model->events.relations[k].operation;
+        const bool rising = (*roots)[k] > 0;
+        const double value = (op == Operation::Greater || op == Operation::GreaterEqual) == rising ? 1.0 : 0.0;
+        crossed[k] = 1;
+        if (value != discrete.modes[k]) {
+          discrete.modes[k] = value;
+          logEvent(t, model->events.relations[k].text + (value != 0 ? " became true" : " became false"));
+        }
+      }
+    if (clockTick)
+      for (int k = 0; k < model->sampleCount(); ++k)
+        if (clockTime(k) <= t + 1e-12 * std::max(1.0, std::fabs(t))) {
+          discrete.samples[k] = 1.0;
+          logEvent(t, model->events.samples[k].text + " ticked");
+        }
+    // Conditions before the instant: with the clocks and initial() not yet active.
+    if (conditionPre.size() != model->conditionTape.outputs().size()) {
+      std::vector<double> samples = discrete.samples;
+      std::fill(discrete.samples.begin(), discrete.samples.end(), 0.0);
+      conditionPre = evaluateEventTape(model->conditionTape, conditionWork, t);
+      discrete.samples = samples;
+    }
+    discrete.initial = initialEvent ? 1.0 : 0.0;
+
+    const int limit = 20;
+    for (int iteration = 0;; ++iteration) {
+      if (iteration == limit) {
+        std::string which;
+        for (const auto& e : report.events)
+          if (e.time == t) which += "\n  " + e.description;
+        throw SimulationError("event iteration at t = " + std::to_string(t) + " did not settle after " + std::to_string(limit) +
+                              " rounds; what changed:" + which);
+      }
+      const std::vector<double> conditions = evaluateEventTape(model->conditionTape, conditionWork, t);
+      const std::vector<double> values = evaluateEventTape(model->actionTape, actionWork, t);
+      std::vector<double> nextDiscretes = discrete.discretes;
+      bool changed = false;
+      std::size_t branchIndex = 0, actionIndex = 0;
+      for (const FlatWhen& w : model->system.whens) {
+        bool fired = false;
+        for (const auto& branch : w.branches) {
+          const bool rising = conditions[branchIndex] != 0.0 && conditionPre[branchIndex] == 0.0;
+          if (rising && !fired) {
+            fired = true;
+            logEvent(t, w.description + (w.branches.size() > 1 ? " (branch " + model->system.text(branch.condition) + ")" : "") + " fired");
+            for (std::size_t a = 0; a < branch.actions.size(); ++a) {
+              const FlatWhen::Action& action = branch.actions[a];
+              const double value = values[actionIndex + a];
+              switch (action.kind) {
+                case WhenAction::Kind::Assign:
+                  if (!std::isfinite(value)) throw SimulationError("at t = " + std::to_string(t) + ", " + w.description + " assigns a non-finite value to " + model->system.discretes[action.target].name);
+                  if (nextDiscretes[action.target] != value) changed = true;
+                  nextDiscretes[action.target] = value;
+                  break;
+                case WhenAction::Kind::Reinit:
+                  if (!std::isfinite(value)) throw SimulationError("at t = " + std::to_string(t) + ", " + w.description + " reinitializes " + model->system.variables[action.target].name + " to a non-finite value");
+                  residualWork[action.target] = value;
+                  changed = true;
+                  break;
+                case WhenAction::Kind::Terminate:
+                  terminated = true;
+                  terminationTime = t;
+                  report.terminated = true;
+                  report.terminationReason = action.message;
+                  logEvent(t, "terminate: " + action.message);
+                  break;
+              }
+            }
+          }
+          actionIndex += branch.actions.size();
+          ++branchIndex;
+        }
+      }
+      conditionPre = conditions;
+      discrete.preDiscretes = discrete.discretes;
+      discrete.discretes = nextDiscretes;
+      // Re-solve the algebraic part with the integrator's states held (at their reinit values).
+      if (changed || iteration == 0) {
+        loadDiscreteEverywhere();
+        std::vector<int> hold;
+        for (int i = 0; i < layout.size; ++i)
+          if (layout.unknownIsDifferential[i]) hold.push_back(layout.unknownVariable[i]);
+        const std::vector<double> guess = currentVariables();
+        InitializationPoint point{.discreteState = &discrete, .values = &guess, .hold = &hold};
+        const InitializationResult r = initializeConsistently(*model, parameters, t, {}, point);
+        std::copy(r.values.begin(), r.values.end(), residualWork.begin());
+      }
+      // Relations that did not cross are re-evaluated at the new point.
+      bool modesChanged = false;
+      if (relations > 0) {
+        const std::vector<double> g = evaluateEventTape(model->crossingTape, crossingWork, t);
+        for (int k = 0; k < relations; ++k) {
+          if (crossed[k] || std::fabs(g[k]) < 1e-13) continue;
+          const double value = relationHolds(model->events.relations[k].operation, g[k]) ? 1.0 : 0.0;
+          if (value != discrete.modes[k]) {
+            discrete.modes[k] = value;
+            modesChanged = true;
+            logEvent(t, model->events.relations[k].text + (value != 0 ? " became true" : " became false"));
+          }
+        }
+      }
+      if (!changed && !modesChanged && iteration > 0) break;
+      if (!changed && !modesChanged && iteration == 0 && !initialEvent && !clockTick) break;
+      if (terminated) break;
+    }
+    // Leave the instant: clocks and initial() fall back to false, and the conditions'
+    // values without them become the reference for the next rising edge.
+    if (clockTick)
+      for (int k = 0; k < model->sampleCount(); ++k)
+        if (clockTime(k) <= t + 1e-12 * std::max(1.0, std::fabs(t))) ++clockTicks[k];
+    std::fill(discrete.samples.begin(), discrete.samples.end(), 0.0);
+    discrete.initial = 0.0;
+    discrete.preVariables = currentVariables();
+    discrete.preDiscretes = discrete.discretes;
+    loadDiscreteEverywhere();
+    conditionPre = evaluateEventTape(model->conditionTape, conditionWork, t);
+    ++accumulated.events;
+    if (!initialEvent || terminated) emitRow(t, sink, false);  // the row just after the event
+  }
+
+  // Chattering or Zeno accumulation: many events, each very soon after the previous one.
+  void guardAgainstChattering(double t, const std::vector<int>* roots) {
+    eventTimes.push_back(t);
+    const std::size_t window = 100;
+    if (eventTimes.size() > window) eventTimes.erase(eventTimes.begin());
+    if (eventTimes.size() < window) return;
+    const double span = eventTimes.back() - eventTimes.front();
+    if (span > 1e-6 * std::max(1.0, std::fabs(t))) return;
+    std::string relations;
+    if (roots)
+      for (int k = 0; k < model->relationCount(); ++k)
+        if ((*roots)[k] != 0) relations += "\n  " + model->events.relations[k].text;
+    throw SimulationError("chattering at t = " + std::to_string(t) + ": " + std::to_string(window) + " events within " +
+                          std::to_string(span) + " s (the relation keeps switching, or events accumulate as in a Zeno model). " +
+                          "Relations crossing at the last event:" + (relations.empty() ? std::string(" (a clock)") : relations) +
+                          "\nState a rule for it in the model (e.g. a rest state in a when-clause) or use a smooth/noEvent form.");
+  }
+
   // Jacobian values of all entries at the point held in residualWork's variables.
   void jacobianAtCurrentPoint(double t) {
     copyVariables(residualWork, jacobianWork);
@@ -421,7 +704,8 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     throw ParameterError("simulation options: need end time >= start time, and positive output interval and tolerances");
   s.options = options;
   s.accumulated = {};
-  SimulationReport report;
+  s.report = SimulationReport{};
+  SimulationReport& report = s.report;
   sink.begin(model.outputs);
   struct EndGuard {
     ResultSink& sink;
@@ -431,42 +715,59 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   model.residualTape.initializeWork(s.residualWork);
   model.jacobianTape.initializeWork(s.jacobianWork);
   model.outputTape.initializeWork(s.outputWork);
+  model.crossingTape.initializeWork(s.crossingWork);
+  model.conditionTape.initializeWork(s.conditionWork);
+  model.actionTape.initializeWork(s.actionWork);
   s.jacobianValues.assign(model.jacobian.size(), 0.0);
   s.outputValues.assign(model.outputs.size(), 0.0);
-  s.setCommonInputs(s.residualWork, options.startTime);
+  for (auto* w : s.workArrays()) s.setCommonInputs(*w, options.startTime);
 
-  const InitializationResult init = initializeConsistently(model, s.parameters, options.startTime);
+  // Initialization: the relations' modes depend on the point and the point on the modes;
+  // iterate to a fixed point (Modelica's initial event iteration).
+  s.discrete = model.initialDiscreteState(startValues(model, s.parameters), s.parameters, options.startTime);
+  InitializationResult init;
+  for (int round = 0;; ++round) {
+    init = initializeConsistently(model, s.parameters, options.startTime, {}, {.discreteState = &s.discrete});
+    const std::vector<double> modes = s.discrete.modes;
+    s.discrete.modes = model.initialDiscreteState(init.values, s.parameters, options.startTime).modes;
+    if (s.discrete.modes == modes) break;
+    if (round == 10) throw InitializationError("initialization: the relations' values keep changing with the initial point (10 rounds)");
+  }
+  s.discrete.preVariables = init.values;
   std::copy(init.values.begin(), init.values.end(), s.residualWork.begin());
+  s.loadDiscreteEverywhere();
   s.jacobianAtCurrentPoint(options.startTime);
   s.layout = makeIntegratorLayout(model, selectStates(model, s.jacobianValues));
   report.initialStates = stateNames(model, s.layout);
-  const bool checkSelection = options.dynamicStateSelection && !s.layout.selection.levels.empty();
-  s.stopTime = INFINITY;
-  if (s.layout.size > 0) s.startIntegrator(options.startTime);
+  s.checkSelection = options.dynamicStateSelection && !s.layout.selection.levels.empty();
+  s.initializeClocks(options.startTime);
 
   double t = options.startTime;
-  long outputIndex = 0;
-  bool finishedWithoutIntegrator = false;
-  auto outputTime = [&](long k) { return std::min(options.startTime + static_cast<double>(k) * options.outputInterval, options.endTime); };
+  s.outputIndex = 0;
   s.emitRow(t, sink, false);  // the consistent initial point itself
-  ++outputIndex;
-  if (options.stopAtOutputTimes) s.setStopTime(outputTime(outputIndex));
-  if (s.layout.size == 0) {
-    // Nothing to integrate (every unknown was an alias of a parameter expression or time):
-    // the outputs are explicit functions of time.
-    for (; outputIndex >= 0; ++outputIndex) {
-      const double to = outputTime(outputIndex);
-      s.emitRow(to, sink, false);
-      if (to >= options.endTime) break;
-    }
-    finishedWithoutIntegrator = true;
-    t = options.endTime;
-  }
+  ++s.outputIndex;
+  // The initial event: when initial() clauses, and clocks that tick at the start.
+  if (model.hasEvents()) s.handleEvent(t, nullptr, true, sink);
+  s.stopTime = INFINITY;
+  if (s.layout.size > 0 && !s.terminated) s.startIntegrator(t);
+  s.updateStopTime(t);
+
   long steps = 0;
   int tinySteps = 0;
   double restartTime = -INFINITY;
   int restartsHere = 0;
-  bool finished = options.endTime <= options.startTime || finishedWithoutIntegrator;
+  bool finished = options.endTime <= options.startTime || s.terminated;
+  if (s.layout.size == 0 && !finished) {
+    // Nothing to integrate (every unknown was an alias of a parameter expression or time):
+    // the outputs are explicit functions of time.
+    for (; s.outputIndex >= 0; ++s.outputIndex) {
+      const double to = s.outputTime(s.outputIndex);
+      s.emitRow(to, sink, false);
+      if (to >= options.endTime) break;
+    }
+    t = options.endTime;
+    finished = true;
+  }
   while (!finished) {
     double tReached = t;
     const int flag = IDASolve(s.ida, options.endTime, &tReached, s.y, s.yp, IDA_ONE_STEP);
@@ -479,21 +780,10 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
       check(IDAGetDky(s.ida, t, 0, s.scratchY), "IDAGetDky");
       check(IDAGetDky(s.ida, t, 1, s.scratchYp), "IDAGetDky");
       s.scatter(s.residualWork, t, N_VGetArrayPointer(s.scratchY), N_VGetArrayPointer(s.scratchYp));
-      SolverStatistics sofar;
-      s.harvestStatistics(sofar);
-      s.accumulated = sofar;
       ++s.accumulated.restarts;
-      if (checkSelection) {
-        s.jacobianAtCurrentPoint(t);
-        structure::DummySelection fresh = selectStates(model, s.jacobianValues);
-        if (fresh.isDifferential != s.layout.selection.isDifferential) {
-          s.layout = makeIntegratorLayout(model, std::move(fresh));
-          report.reselections.push_back({t, stateNames(model, s.layout)});
-          ++s.accumulated.stateReselections;
-        }
-      }
+      if (s.checkSelection) s.reselectIfBetter(t, true);
       s.nonFiniteEquation = -1;
-      s.startIntegrator(t);
+      s.restartIntegrator(t);
       continue;
     }
     if (flag < 0) {
@@ -514,36 +804,23 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
       tinySteps = 0;
     }
     t = tReached;
-    while (outputIndex >= 0 && outputTime(outputIndex) <= t + 1e-12 * std::max(1.0, std::fabs(t))) {
-      const double to = outputTime(outputIndex);
-      s.emitRow(std::min(to, t), sink);
-      if (to >= options.endTime) {
-        outputIndex = -1;
-        break;
-      }
-      ++outputIndex;
-      if (options.stopAtOutputTimes) s.setStopTime(outputTime(outputIndex));
-    }
-    if (t >= options.endTime) finished = true;
-    if (finished) break;
-    if (checkSelection) {
+    s.emitDueRows(t, sink);
+    if (t >= options.endTime) break;
+    const bool rootFound = flag == IDA_ROOT_RETURN;
+    const bool clockTick = s.clockDue(t);
+    if (rootFound || clockTick) {
       s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));
-      s.jacobianAtCurrentPoint(t);
-      const std::vector<double> quality = stateSelectionQuality(model, s.layout.selection, s.jacobianValues);
-      bool degenerate = false;
-      for (double q : quality) degenerate = degenerate || q < options.reselectionThreshold;
-      if (degenerate) {
-        structure::DummySelection fresh = selectStates(model, s.jacobianValues);
-        if (fresh.isDifferential != s.layout.selection.isDifferential) {
-          SolverStatistics sofar;
-          s.harvestStatistics(sofar);
-          s.accumulated = sofar;
-          s.layout = makeIntegratorLayout(model, std::move(fresh));
-          s.startIntegrator(t);
-          report.reselections.push_back({t, stateNames(model, s.layout)});
-          ++s.accumulated.stateReselections;
-        }
-      }
+      std::vector<int> roots(model.relationCount(), 0);
+      if (rootFound) check(IDAGetRootInfo(s.ida, roots.data()), "IDAGetRootInfo");
+      s.handleEvent(t, rootFound ? &roots : nullptr, false, sink);
+      if (s.terminated) break;
+      s.restartIntegrator(t);
+      s.updateStopTime(t);
+      continue;
+    }
+    if (s.checkSelection) {
+      s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));
+      if (s.reselectIfBetter(t, false)) s.restartIntegrator(t);
     }
   }
   s.harvestStatistics(report.statistics);
@@ -552,7 +829,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   report.statistics.jacobianNonzeros = s.layout.nonzeros();
   report.statistics.integratorUnknowns = s.layout.size;
   report.statistics.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-  report.endTime = t;
+  report.endTime = s.terminated ? s.terminationTime : t;
   return report;
 }
 

@@ -53,6 +53,7 @@ struct SolverStatistics {
   long convergenceFailures = 0;
   long linearSolverSetups = 0;
   int stateReselections = 0;
+  int events = 0;                    // event instants handled (the initial one included)
   int restarts = 0;                  // integrator restarts after repeated convergence/error-test failures
   int initializationIterations = 0;
   int jacobianNonzeros = 0;          // of the integrator's iteration matrix
@@ -66,8 +67,16 @@ struct StateReselection {
   std::vector<std::string> states;  // the new states
 };
 
+struct EventRecord {
+  double time;
+  std::string description;  // "h <= 0 became true", "when h <= 0 fired", "sample(0, 1) ticked"
+};
+
 struct SimulationReport {
   SolverStatistics statistics;
+  std::vector<EventRecord> events;
+  bool terminated = false;          // ended by terminate() (a normal end)
+  std::string terminationReason;
   std::vector<std::string> initialStates;
   std::vector<StateReselection> reselections;
   double endTime = 0.0;

@@ -7,6 +7,7 @@
 
 #include "engine/expr/Differentiation.h"
 #include "engine/expr/Transform.h"
+#include "engine/model/ModelError.h"
 
 namespace acausim {
 
@@ -137,6 +138,7 @@ AliasResult eliminateAliases(const FlatSystem& input) {
   AliasResult result;
   FlatSystem& out = result.system;
   out.parameters = input.parameters;
+  out.discretes = input.discretes;
   out.components = input.components;
   std::vector<int> newIndex(n, -1);
   for (int v = 0; v < n; ++v) {
@@ -178,8 +180,14 @@ AliasResult eliminateAliases(const FlatSystem& input) {
     mapped[v] = e;
     return e;
   };
+  // pre(v) follows v: the same alias expression over pre() of the kept variables.
+  Substitution toPre([&](const Expression& leaf) -> std::optional<Expression> {
+    if (leaf.operation() == Operation::Variable) return makeLeaf(Operation::PreVariable, leaf.index());
+    return std::nullopt;
+  });
   Substitution substitution([&](const Expression& leaf) -> std::optional<Expression> {
     if (leaf.operation() == Operation::Variable) return map(static_cast<int>(leaf.index()));
+    if (leaf.operation() == Operation::PreVariable) return toPre(map(static_cast<int>(leaf.index())));
     return std::nullopt;
   });
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
@@ -187,6 +195,27 @@ AliasResult eliminateAliases(const FlatSystem& input) {
     FlatEquation e = input.equations[k];
     e.residual = substitution(e.residual);
     out.equations.push_back(e);
+  }
+  // When-clauses: expressions follow the substitution; reinit(v, value) of an eliminated
+  // v = s*w + o becomes reinit(w, (value - o)/s).
+  for (const FlatWhen& w : input.whens) {
+    FlatWhen copy = w;
+    for (auto& b : copy.branches) {
+      b.condition = substitution(b.condition);
+      for (auto& a : b.actions) {
+        a.value = substitution(a.value);
+        if (a.kind != WhenAction::Kind::Reinit) continue;
+        const Expression target = map(a.target);
+        LinearForm form;
+        if (!linearForm(target, 1.0, form) || form.coefficients.size() != 1 || std::fabs(form.coefficients.begin()->second) != 1.0)
+          throw ModelDefinitionError("reinit(" + input.variables[a.target].name + ", ...) in '" + (w.component.empty() ? "(model)" : w.component) +
+                                     "': the variable is fixed by the equations (it is " + out.text(target) + "), it cannot be re-initialized");
+        const double s = form.coefficients.begin()->second;
+        a.target = form.coefficients.begin()->first;
+        a.value = (a.value - form.offset) * (1.0 / s);
+      }
+    }
+    out.whens.push_back(copy);
   }
   // Start values are parameter expressions: unaffected. Report removed base variables.
   for (int v = 0; v < n; ++v) {

@@ -1,0 +1,173 @@
+#pragma once
+// Parameter sweeps: many runs of one model, on a thread pool, with one table back.
+//
+//   acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume] [--progress]
+//   acausim sweep-merge DIR... --out DIR
+//
+// The spec (JSON):
+//   {"model": "pendulum_cartesian",
+//    "parameters": {"g": 9.81},                        base values (structural ones too)
+//    "sweep": {"L": [0.5, 1.0, 1.5],                   a list of values
+//              "theta0": {"linspace": [0.1, 1.0, 4]},  first, last, count
+//              "m": {"logspace": [0.1, 10, 3]}},       first, last (> 0), count: geometric
+//    "combine": "grid",                                grid (last axis fastest) | zip |
+//                                                      {"random": {"samples": 100, "seed": 1}}
+//    "t_start": 0, "t_end": 5, "dt": 0.01, "rtol": 1e-8, "atol": 1e-8, "max_step": 0,
+//    "save": ["x", "y"],                               result columns per run; [] = none;
+//                                                      absent or "all" = every column
+//    "format": "csv"}                                  csv | mat (OpenModelica/Dymola layout)
+// With "combine": {"random": ...} an axis may also be a distribution, sampled per run:
+//   {"uniform": [lo, hi]}, {"loguniform": [lo, hi]} (0 < lo < hi), {"normal": [mean, sd]};
+// list/linspace/logspace axes are then sampled uniformly among their values. Samples come
+// from a seeded 64-bit Mersenne Twister with distributions implemented here, so a seed gives
+// the same runs on every platform.
+//
+// Every problem in a spec (wrong type, empty axis, bad range, unknown key, unknown model,
+// unknown parameter or result column) is reported with its JSON path, e.g.
+//   $.sweep.theta0.linspace[2]: expected a positive integer count
+// before any run starts. The model is compiled once per distinct value of its structural
+// parameters (cached); parameter and column names are checked against every compiled model.
+//
+// Output directory:
+//   DIR/spec.json       the spec (canonical form), to check --resume and sweep-merge against
+//   DIR/done/ID.json    one record per completed run (status, message, figures, statistics),
+//                       written to a temporary name and renamed: present means complete
+//   DIR/runs/ID.csv     the saved series (or ID.mat), likewise renamed when complete
+//   DIR/summary.csv     one row per run in run order, assembled from DIR/done at the end:
+//                       run, the swept parameters, status (ok | failed | terminated),
+//                       message, the model's summary figures, solver statistics, wall_seconds
+// A failing run (bad parameter value, initialization or solver failure) is recorded and the
+// sweep goes on. Exit status: the number of failed runs, capped at 125 (0: all ok); 2 is
+// also a bad command line or spec (the message says which). A sweep killed at any point
+// (SIGKILL included) and restarted with --resume redoes only the runs without a record.
+//
+// Across machines: --shard K/N runs the indices i with i % N == K - 1 (K in 1..N). With
+// Slurm, one array task per shard, each into its own directory, then one merge (the
+// `acausim sweep` line is one line in the script; it is broken here for width):
+//
+//   #!/bin/bash
+//   #SBATCH --job-name=sweep --array=1-8 --cpus-per-task=16 --time=02:00:00
+//   acausim sweep spec.json --out results/shard-$SLURM_ARRAY_TASK_ID
+//       --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT --jobs $SLURM_CPUS_PER_TASK --resume
+//
+//   sbatch --dependency=afterany:JOBID --wrap 'acausim sweep-merge results/shard-* --out results/all'
+//
+// (--resume makes a requeued or restarted task continue where it stopped.) sweep-merge
+// checks that the directories hold the same spec, takes each run's record and files once,
+// and writes DIR/summary.csv; runs no shard completed are listed with status "missing" and
+// counted as failures in its exit status.
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/compile/CompiledModel.h"
+#include "engine/solve/Simulation.h"
+#include "models/Registry.h"
+
+namespace acausim::models {
+
+/// Every problem found in a spec, one per line, each starting with its JSON path.
+class SweepSpecError : public std::runtime_error {
+ public:
+  explicit SweepSpecError(std::vector<std::string> problems);
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
+
+enum class SweepCombine { Grid, Zip, Random };
+
+struct SweepSpec {
+  std::string model;
+  std::vector<std::pair<std::string, double>> parameters;  // base values, in spec order
+  std::vector<std::string> axes;                           // swept names, in spec order
+  std::vector<std::vector<double>> runs;                   // per run, one value per axis
+  SweepCombine combine = SweepCombine::Grid;
+  std::optional<double> tStart, tEnd, dt, rtol, atol, maxStep;
+  bool saveAll = true;
+  std::vector<std::string> save;
+  std::string format = "csv";
+  std::string canonical;  // the spec's JSON in canonical form
+};
+
+/// Parses and expands a spec (no model is compiled). Throws SweepSpecError.
+SweepSpec parseSweepSpec(const std::string& jsonText);
+
+/// Compiled models by structural value, shared by all runs (thread-safe).
+class ModelCache {
+ public:
+  std::shared_ptr<const CompiledModel> get(const ModelDefinition& definition, const StructuralValues& structural);
+  std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::pair<std::string, StructuralValues>, std::shared_ptr<const CompiledModel>> models_;
+};
+
+/// The structural values of run `index` (base values, then swept ones, defaults filled in).
+StructuralValues runStructure(const ModelDefinition& definition, const SweepSpec& spec, std::size_t index);
+
+/// Checks the spec against the model: compiles it once per distinct structural value and
+/// checks every parameter and saved column name. Throws SweepSpecError with JSON paths.
+const ModelDefinition& validateSweepSpec(const SweepSpec& spec, ModelCache& cache);
+
+/// One run's outcome, as stored in DIR/done/ID.json.
+struct SweepRecord {
+  std::size_t index = 0;
+  std::string id;
+  std::vector<double> values;  // one per axis
+  std::string status = "ok";   // ok, failed, terminated (missing: only from sweep-merge)
+  std::string message;
+  std::map<std::string, double> figures;
+  std::map<std::string, std::string> flags;
+  SolverStatistics statistics;
+  double endTime = 0.0;
+  double wallSeconds = 0.0;
+  std::string series;  // relative path of the series file, empty if none
+};
+
+/// Run ids: the index zero-padded to the width of the run count (at least 4 digits).
+std::string sweepRunId(std::size_t index, std::size_t total);
+
+/// Runs one run of the spec and writes its files into outDir (runs/ID.*, done/ID.json).
+SweepRecord executeSweepRun(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache, std::size_t index,
+                            const std::string& outDir);
+
+struct SweepSettings {
+  std::string outDir;
+  int jobs = 0;            // 0: std::thread::hardware_concurrency()
+  int shardIndex = 0;      // 0-based
+  int shardCount = 1;
+  bool resume = false;
+  bool progress = false;   // progress line on `err`
+};
+
+struct SweepOutcome {
+  std::size_t runs = 0;      // in this shard
+  std::size_t executed = 0;  // by this invocation
+  std::size_t skipped = 0;   // complete from an earlier invocation (--resume)
+  std::size_t failed = 0;    // status failed (or missing, for a merge)
+  std::size_t terminated = 0;
+  double seconds = 0.0;
+};
+
+/// The whole sweep into settings.outDir (spec already validated). Throws SweepSpecError
+/// for a directory that holds another sweep, std::runtime_error for I/O problems.
+SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache,
+                      const SweepSettings& settings, std::ostream& err);
+
+/// Merges the outputs of several (shard) directories into outDir.
+SweepOutcome mergeSweeps(const std::vector<std::string>& dirs, const std::string& outDir, std::ostream& err);
+
+/// Reads DIR/done/ID.json; nullopt if absent or unreadable.
+std::optional<SweepRecord> readSweepRecord(const std::string& path);
+
+}  // namespace acausim::models

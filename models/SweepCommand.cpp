@@ -1,0 +1,145 @@
+#include "models/SweepCommand.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "engine/model/ModelError.h"
+#include "models/Sweep.h"
+
+namespace acausim::models {
+
+const char* kSweepUsage = R"(sweeps:
+  acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume] [--progress|--quiet]
+      runs every combination of the spec's parameter axes on N threads (default: all cores);
+      DIR/summary.csv has one row per run, DIR/runs/ID.csv|mat the saved series.
+      --shard K/N runs only the indices i with i % N == K-1 (Slurm: K = $SLURM_ARRAY_TASK_ID);
+      --resume completes an interrupted sweep in the same DIR.
+      Exit status: the number of failed runs (capped at 125); 2 also for a bad spec.
+  acausim sweep-merge DIR... --out DIR
+      merges the outputs of shards into one directory and summary.csv.
+)";
+
+namespace {
+
+class SweepUsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+int parseInteger(const std::string& text, const std::string& what, int min) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || v < min || v > 1'000'000)
+    throw SweepUsageError(what + ": expected an integer >= " + std::to_string(min) + ", got '" + text + "'");
+  return static_cast<int>(v);
+}
+
+int exitStatus(std::size_t failed) { return static_cast<int>(std::min<std::size_t>(failed, 125)); }
+
+template <class F>
+int guarded(std::ostream& err, F&& body) {
+  try {
+    return body();
+  } catch (const SweepUsageError& e) {
+    err << "acausim: " << e.what() << "\n";
+    return 2;
+  } catch (const SweepSpecError& e) {
+    for (const auto& p : e.problems()) err << "acausim: " << p << "\n";
+    return 2;
+  } catch (const ModelError& e) {
+    err << "acausim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    err << "acausim: sweep: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace
+
+int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded(err, [&] {
+    std::string specPath;
+    SweepSettings settings;
+    settings.progress = isatty(STDERR_FILENO) && &err == &std::cerr;
+    bool quiet = false;
+    for (std::size_t i = 2; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= args.size()) throw SweepUsageError(a + " needs a value");
+        return args[++i];
+      };
+      if (a == "--out") settings.outDir = value();
+      else if (a == "--jobs" || a == "-j") settings.jobs = parseInteger(value(), a, 1);
+      else if (a == "--shard") {
+        const std::string v = value();
+        const auto slash = v.find('/');
+        if (slash == std::string::npos) throw SweepUsageError("--shard expects K/N, got '" + v + "'");
+        const int k = parseInteger(v.substr(0, slash), "--shard K", 1), n = parseInteger(v.substr(slash + 1), "--shard N", 1);
+        if (k > n) throw SweepUsageError("--shard K/N needs 1 <= K <= N, got '" + v + "'");
+        settings.shardIndex = k - 1;
+        settings.shardCount = n;
+      } else if (a == "--resume") settings.resume = true;
+      else if (a == "--progress") settings.progress = true;
+      else if (a == "--quiet") {
+        quiet = true;
+        settings.progress = false;
+      } else if (!a.empty() && a[0] == '-') throw SweepUsageError("unknown option '" + a + "' for sweep");
+      else if (specPath.empty()) specPath = a;
+      else throw SweepUsageError("sweep takes one SPEC.json, got also '" + a + "'");
+    }
+    if (specPath.empty()) throw SweepUsageError("sweep: missing SPEC.json");
+    if (settings.outDir.empty()) throw SweepUsageError("sweep: missing --out DIR");
+    std::ifstream in(specPath);
+    if (!in) throw SweepUsageError("sweep: cannot read '" + specPath + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+
+    const SweepSpec spec = parseSweepSpec(text.str());
+    ModelCache cache;
+    const ModelDefinition& definition = validateSweepSpec(spec, cache);
+    const SweepOutcome o = runSweep(spec, definition, cache, settings, err);
+    if (!quiet) {
+      out << "sweep " << definition.name << ": " << o.runs << " runs";
+      if (settings.shardCount > 1) out << " in shard " << settings.shardIndex + 1 << "/" << settings.shardCount;
+      out << " (" << o.executed << " run now, " << o.skipped << " complete before), " << o.failed << " failed, " << o.terminated
+          << " terminated; " << cache.size() << " compiled model" << (cache.size() == 1 ? "" : "s") << "; " << o.seconds << " s; "
+          << settings.outDir << "/summary.csv\n";
+    }
+    return exitStatus(o.failed);
+  });
+}
+
+int runSweepMergeCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded(err, [&] {
+    std::vector<std::string> dirs;
+    std::string outDir;
+    bool quiet = false;
+    for (std::size_t i = 2; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--out") {
+        if (i + 1 >= args.size()) throw SweepUsageError("--out needs a value");
+        outDir = args[++i];
+      } else if (a == "--quiet") quiet = true;
+      else if (!a.empty() && a[0] == '-') throw SweepUsageError("unknown option '" + a + "' for sweep-merge");
+      else dirs.push_back(a);
+    }
+    if (dirs.empty()) throw SweepUsageError("sweep-merge: name the sweep directories to merge");
+    if (outDir.empty()) throw SweepUsageError("sweep-merge: missing --out DIR");
+    const SweepOutcome o = mergeSweeps(dirs, outDir, err);
+    if (!quiet)
+      out << "sweep-merge: " << o.executed << " of " << o.runs << " runs from " << dirs.size() << " director"
+          << (dirs.size() == 1 ? "y" : "ies") << ", " << o.failed << " failed or missing; " << outDir << "/summary.csv\n";
+    return exitStatus(o.failed);
+  });
+}
+
+}  // namespace acausim::models
