@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 
@@ -24,8 +25,16 @@ namespace {
 
 // One place for SUNDIALS return codes: a failing call names itself (SUNDIALS examples'
 // check_retval, as an exception).
+// IDAGetReturnFlagName returns a malloc'ed string that the caller frees.
+std::string flagName(int flag) {
+  char* name = IDAGetReturnFlagName(flag);
+  std::string text = name ? name : "unknown flag " + std::to_string(flag);
+  std::free(name);
+  return text;
+}
+
 void check(int flag, const char* call) {
-  if (flag < 0) throw SimulationError(std::string("SUNDIALS call ") + call + " failed: " + IDAGetReturnFlagName(flag));
+  if (flag < 0) throw SimulationError(std::string("SUNDIALS call ") + call + " failed: " + flagName(flag));
 }
 template <class T>
 T* checkPointer(T* p, const char* call) {
@@ -357,7 +366,7 @@ struct Simulation::Impl {
     double h = 0, hLast = 0;
     IDAGetCurrentStep(ida, &h);
     IDAGetLastStep(ida, &hLast);
-    m << "the integrator failed at t = " << t << " (" << (reason.empty() ? IDAGetReturnFlagName(flag) : reason.c_str())
+    m << "the integrator failed at t = " << t << " (" << (reason.empty() ? flagName(flag) : reason)
       << "), last step size " << hLast << ", attempted step " << h << ".";
     if (nonFiniteEquation >= layout.modelEquations) nonFiniteEquation = -1;
     if (nonFiniteEquation >= 0) {
