@@ -9,6 +9,7 @@ namespace acausim::models {
 const std::vector<ModelDefinition>& registry() {
   static const std::vector<ModelDefinition> models = {
       resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(), bouncingBallModel(),
+      pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel(),
   };
   return models;
 }

@@ -59,5 +59,6 @@ ModelDefinition massChainModel();
 ModelDefinition chainModel();
 ModelDefinition fourbarModel();
 ModelDefinition bouncingBallModel();
+ModelDefinition pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel();  // models/Equivalence.cpp
 
 }  // namespace acausim::models
