@@ -2,8 +2,10 @@
 
 #include <cstdio>
 #include <fstream>
+#include <cmath>
 #include <sstream>
 
+#include "engine/io/MatWriter.h"
 #include "models/CommandLine.h"
 
 using acausim::models::runCommandLine;
@@ -89,4 +91,27 @@ TEST(CommandLine, StructuralParametersRecompile) {
   EXPECT_NE(o.out.find("structural parameter n = 3"), std::string::npos);
   EXPECT_NE(o.out.find("states at t = 0 (6)"), std::string::npos) << o.out;
   EXPECT_EQ(run({"describe", "mass_chain", "--param", "n=2.5"}).status, 2);
+}
+
+// run --out FILE.mat writes the OpenModelica/Dymola layout; read back, its series equal the
+// CSV written by the same run to the CSV's 15 significant digits.
+TEST(CommandLine, MatOutputHoldsTheSameSeriesAsCsv) {
+  const std::string mat = temporary("p.mat"), csv = temporary("p2.csv");
+  ASSERT_EQ(run({"run", "pendulum_cartesian", "--t-end", "1", "--dt", "0.1", "--out", mat, "--quiet"}).status, 0);
+  ASSERT_EQ(run({"run", "pendulum_cartesian", "--t-end", "1", "--dt", "0.1", "--out", csv, "--quiet"}).status, 0);
+  const acausim::MatResult m = acausim::readMatFile(mat);
+  std::istringstream lines(readFile(csv));
+  std::string line;
+  std::getline(lines, line);  // header
+  const auto x = m.values("x"), time = m.values("time");
+  ASSERT_EQ(x.size(), 11u);
+  for (std::size_t i = 0; std::getline(lines, line); ++i) {
+    std::istringstream fields(line);
+    double t, xv;
+    char comma;
+    fields >> t >> comma >> xv;
+    EXPECT_NEAR(time[i], t, 1e-14 * (1 + std::fabs(t)));
+    EXPECT_NEAR(x[i], xv, 1e-13);
+  }
+  EXPECT_DOUBLE_EQ(m.values("L")[0], 1.0);  // parameters in data_1
 }
