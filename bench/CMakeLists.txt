@@ -2,6 +2,14 @@
 # library is not installed. Run them through scripts/bench.sh, which also writes
 # bench/README.md from the results.
 
+# acausim vs SUNDIALS CVODE on the chain model (bench/chain_cvode_bench.cpp): a plain
+# program, built whether or not Google Benchmark is installed.
+find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+add_executable(acausim_chain_cvode_bench chain_cvode_bench.cpp)
+target_link_libraries(acausim_chain_cvode_bench PRIVATE acausim_models SUNDIALS::cvode SUNDIALS::nvecserial
+                      SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense Eigen3::Eigen)
+target_include_directories(acausim_chain_cvode_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "acausim: Google Benchmark not found; bench/ is not built")

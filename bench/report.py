@@ -2,6 +2,9 @@
 """Writes bench/README.md from the JSON of acausim_engine_bench (scripts/bench.sh runs it).
 
 usage: report.py build/bench/engine.json bench/README.md
+
+If build/bench/chain_cvode.json (written by `acausim_chain_cvode_bench --out ...`) sits beside
+engine.json, a section comparing acausim with SUNDIALS CVODE on the chain model is appended.
 """
 
 import json
@@ -69,6 +72,79 @@ def cpu_model():
     except OSError:
         pass
     return "unknown CPU"
+
+
+def fmt_sci(value):
+    return "–" if value is None else f"{value:.0e}"
+
+
+def fmt_err(value):
+    return "–" if value is None else f"{value:.1e}"
+
+
+def fmt_ratio(value):
+    return "–" if value is None else f"{value:.1f}"
+
+
+def cvode_section(path):
+    """Markdown for the acausim-vs-CVODE chain benchmark, or "" when its JSON is absent."""
+    if not os.path.exists(path):
+        return ""
+    with open(path) as f:
+        data = json.load(f)
+    matched_rows, long_rows = [], []
+    for size in data["sizes"]:
+        n = size["n"]
+        for m in size["matched"]:
+            matched_rows.append([
+                n, fmt_sci(m["target"]),
+                fmt_sci(m["acausim_tol"]), fmt_err(m["acausim_error"]),
+                fmt_time_ms(m["acausim_s"] * 1e3) if m["acausim_s"] is not None else "–",
+                fmt_sci(m["cvode_tol"]), fmt_err(m["cvode_error"]),
+                fmt_time_ms(m["cvode_s"] * 1e3) if m["cvode_s"] is not None else "–",
+                fmt_ratio(m["ratio"]),
+            ])
+        lg = size["long"]
+        long_rows.append([
+            n, fmt_sci(lg["acausim_tol"]),
+            fmt_time_ms(lg["acausim_s_per_s"] * 1e3) if lg["acausim_s_per_s"] is not None else "skipped",
+            fmt_int(lg["acausim_steps"]) if lg["acausim_s_per_s"] is not None else "–",
+            fmt_sci(lg["cvode_tol"]),
+            fmt_time_ms(lg["cvode_s_per_s"] * 1e3) if lg["cvode_s_per_s"] is not None else "skipped",
+            fmt_int(lg["cvode_steps"]) if lg["cvode_s_per_s"] is not None else "–",
+            fmt_ratio(lg["ratio"]), fmt_time_ms(size["compile_s"] * 1e3),
+        ])
+    return f"""
+## acausim vs CVODE on the chain model
+
+From `build/bench/chain_cvode.json`, written by
+`build/bench/acausim_chain_cvode_bench --out build/bench/chain_cvode.json` (`scripts/bench.sh`
+does not run it; rerun it by hand, then `scripts/bench.sh` or `report.py`). The program is
+`bench/chain_cvode_bench.cpp`. The model is `chain` (n uniform rods 1 kg, 0.5 m, released
+horizontal at rest); CVODE (BDF, Newton, dense LU with a difference-quotient Jacobian)
+integrates a hand-written minimal-coordinate ODE of the same system, M(q) q'' = f(q, q'),
+solving M with a dense LU in every right-hand side. The reference is CVODE at rtol = atol =
+1e-12; the error is the largest deviation of any joint angle q_i from it over the 1 s horizon
+(output every 0.01 s). For each target error, each solver's *tolerance* (rtol = atol) is the
+loosest of 1e-3, 1e-4, ..., 1e-12 whose run meets it; *wall* is that run's wall time
+(acausim: `Simulation::run`, compilation excluded and listed below; best of
+{data.get("repeat", 1)} run(s)); *ratio* = acausim / CVODE.
+
+{table(["n", "target", "acausim tol", "acausim error", "acausim wall", "CVODE tol", "CVODE error", "CVODE wall", "ratio"], matched_rows)}
+
+Cost per simulated second: 10 s runs at the tolerances that met the 1e-6 target above
+(wall time / 10 s); *skipped* where ten times the 1 s run would exceed the program's
+`--long-budget`, and a scan stops after a run longer than `--budget` (so a missing tolerance
+means "not met within the budget"). After a few seconds the longer chains move chaotically, so these runs
+measure cost, not accuracy. *Compile* is acausim's compilation of the model (once per n).
+
+{table(["n", "acausim tol", "acausim per s", "acausim steps", "CVODE tol", "CVODE per s", "CVODE steps", "ratio", "compile"], long_rows)}
+
+The CVODE side is the best case for a hand-written code: minimal coordinates (2n states, no
+constraints), no index reduction, no algebraic unknowns. acausim integrates the
+index-reduced DAE of bodies, frames and joint forces as the components wrote it. The same
+caveats about this shared machine apply (see below the other tables).
+"""
 
 
 def main():
@@ -231,6 +307,7 @@ state-selection check); this benchmark does not break it down further.
 - Finite-difference and symbolic Jacobians give slightly different Newton convergence, so
   their step counts can differ; the times then compare whole runs, not Jacobians alone.
 """
+    text += cvode_section(os.path.join(os.path.dirname(os.path.abspath(src)), "chain_cvode.json"))
     with open(dst, "w") as f:
         f.write(text)
 

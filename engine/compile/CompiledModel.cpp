@@ -135,6 +135,9 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
   clock = std::chrono::steady_clock::now();
   model->jacobian = symbolicJacobian(model->system);
   stats.jacobianEntries = static_cast<int>(model->jacobian.size());
+  for (std::size_t k = 0; k < model->jacobian.size(); ++k)
+    model->jacobianEntryIndex[static_cast<long long>(model->jacobian[k].equation) * model->variableCount() + model->jacobian[k].variable] =
+        static_cast<int>(k);
   stats.jacobianSeconds = secondsSince(clock);
 
   clock = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 // threads (each simulation owns its state: solve/Simulation.h).
 
 #include <memory>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,7 @@ struct CompiledModel {
   int index = 0;                            // differential index before reduction
   std::vector<AliasVariable> aliases;
   std::vector<JacobianEntry> jacobian;      // symbolic dF/dv entries
+  std::unordered_map<long long, int> jacobianEntryIndex;  // equation * variableCount() + variable -> entry
   std::vector<bool> variableOccurs;         // variable appears in some equation
 
   EventStructure events;                    // event relations and sample clocks

@@ -11,14 +11,13 @@ namespace acausim {
 
 namespace {
 
+// d equation / d variable from the values of the model's Jacobian entries (the caller keeps
+// `values` alive while the callback is used).
 structure::JacobianEntry entryLookup(const CompiledModel& model, const std::vector<double>& values) {
-  auto table = std::make_shared<std::unordered_map<long long, double>>();
-  for (std::size_t k = 0; k < model.jacobian.size(); ++k)
-    (*table)[static_cast<long long>(model.jacobian[k].equation) * model.variableCount() + model.jacobian[k].variable] = values[k];
   const long long n = model.variableCount();
-  return [table, n](int e, int v) {
-    auto found = table->find(static_cast<long long>(e) * n + v);
-    return found == table->end() ? 0.0 : found->second;
+  return [&model, &values, n](int e, int v) {
+    auto found = model.jacobianEntryIndex.find(static_cast<long long>(e) * n + v);
+    return found == model.jacobianEntryIndex.end() ? 0.0 : values[found->second];
   };
 }
 

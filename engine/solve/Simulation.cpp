@@ -259,6 +259,12 @@ struct Simulation::Impl {
                               N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
+      // A new matrix gets a fresh KLU factorization with its own pivoting. KLU's refactor
+      // reuses the previous pivot order and fails on every retry when a pivot entry has
+      // become exactly zero (a one-sided damper whose speed changed sign), which IDA can
+      // only answer by shrinking the step without end.
+      if (self->options.linearSolver == LinearSolverKind::Klu)
+        SUNLinSol_KLUReInit(self->linearSolver, J, std::max(self->layout.nonzeros(), 1), SUNKLU_REINIT_PARTIAL);
       if (self->options.jacobian == JacobianKind::FiniteDifference)
         return self->finiteDifferenceJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
       self->symbolicJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
@@ -494,14 +500,22 @@ struct Simulation::Impl {
 
   // Dynamic state selection: re-select when a level's quality falls below the threshold
   // (or unconditionally when `force`); true if the layout changed.
+  // The check costs a dense LU per differentiation level, so it runs every step only while
+  // the selection is close to degenerate; with quality above 0.5 (five times the threshold)
+  // it runs every 20th step. Quality falls smoothly along a trajectory, so this adapts.
+  int stepsUntilSelectionCheck = 0;
   bool reselectIfBetter(double t, bool force) {
+    if (!force && --stepsUntilSelectionCheck > 0) return false;
     jacobianAtCurrentPoint(t);
     if (!force) {
       const std::vector<double> quality = stateSelectionQuality(*model, layout.selection, jacobianValues);
-      bool degenerate = false;
-      for (double q : quality) degenerate = degenerate || q < options.reselectionThreshold;
-      if (!degenerate) return false;
+      double worst = 1.0;
+      for (double q : quality)
+        if (q < worst) worst = q;  // NaN (no information) is ignored
+      stepsUntilSelectionCheck = worst > 0.5 ? 20 : (worst > 0.25 ? 5 : 1);
+      if (!(worst < options.reselectionThreshold)) return false;
     }
+    stepsUntilSelectionCheck = 1;
     structure::DummySelection fresh = selectStates(*model, jacobianValues);
     if (fresh.isDifferential == layout.selection.isDifferential) return false;
     if (ida) {

@@ -1,0 +1,1 @@
+acausim_add_test(test_blocks test_blocks.cpp)
