@@ -10,6 +10,11 @@ target_link_libraries(acausim_chain_cvode_bench PRIVATE acausim_models SUNDIALS:
                       SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense Eigen3::Eigen)
 target_include_directories(acausim_chain_cvode_bench PRIVATE ${PROJECT_SOURCE_DIR})
 
+# Event-based vs logistic stops and contacts (issue 3): a plain program printing a table.
+add_executable(acausim_hybrid_bench hybrid_bench.cpp)
+target_link_libraries(acausim_hybrid_bench PRIVATE acausim_models)
+target_include_directories(acausim_hybrid_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "acausim: Google Benchmark not found; bench/ is not built")

@@ -13,7 +13,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DACAUSIM_BUILD_BENCH=ON >/dev/null
-cmake --build "$build" -j2 --target acausim_engine_bench
+cmake --build "$build" -j2 --target acausim_engine_bench acausim_hybrid_bench acausim_sweep_bench acausim_chain_cvode_bench
 
 exe="$build/bench/acausim_engine_bench"
 if [[ ! -x "$exe" ]]; then
@@ -29,5 +29,35 @@ echo "bench.sh: running the engine benchmark (a few minutes)"
 mv "$json.tmp" "$json"
 echo "bench.sh: results in $json"
 
+# acausim vs CVODE on the chain (slow: many minutes); ACAUSIM_BENCH_CVODE=1 runs it, and
+# report.py adds its table whenever build/bench/chain_cvode.json exists.
+if [[ "${ACAUSIM_BENCH_CVODE:-0}" = "1" ]]; then
+  echo "bench.sh: running the chain benchmark against CVODE"
+  "$build/bench/acausim_chain_cvode_bench" --sizes 1,2,5,10,20,40 --repeat 1 --budget 30 --long-budget 60 --out "$build/bench/chain_cvode.json"
+fi
+
 python3 "$root/bench/report.py" "$json" "$root/bench/README.md"
+
+# Event-based vs logistic stops and contacts (issue 3) and sweep throughput (issue 7).
+echo "bench.sh: running the hybrid and sweep benchmarks"
+{
+  echo
+  echo "## Events vs logistic switches (issue 3)"
+  echo
+  echo "\`build/bench/acausim_hybrid_bench\` (bench/hybrid_bench.cpp): the same stop (thesis D.1"
+  echo "if-branches with events vs D.2 logistic) and the same stiff contact (event-switched"
+  echo "linear law vs the C.3-style logistic switch), best wall time of five runs, outputs every"
+  echo "0.01 s. The thesis chose the logistic forms for efficiency; here the event forms need"
+  echo "fewer residual evaluations: compare the columns rather than trust the claim."
+  echo
+  "$build/bench/acausim_hybrid_bench"
+  echo
+  echo "## Sweep throughput and shared-model memory (issue 7)"
+  echo
+  echo "\`build/bench/acausim_sweep_bench\` (bench/sweep_bench.cpp), 200 runs of the chain, --jobs 1 and 2:"
+  echo
+  echo '```'
+  "$build/bench/acausim_sweep_bench"
+  echo '```'
+} >> "$root/bench/README.md"
 echo "bench.sh: wrote $root/bench/README.md"

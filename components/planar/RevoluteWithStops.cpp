@@ -17,10 +17,18 @@ RevoluteWithStops::RevoluteWithStops(std::string name, StopParameters stops, Mot
   tau_nu1 = variable("tau_nu1", {.unit = "N.m", .description = "damping term of the lower stop"});
   tau_nu2 = variable("tau_nu2", {.unit = "N.m", .description = "damping term of the upper stop"});
 
-  equation(tau_nu1 == ifThenElse(noEvent(w < 0.0), nu_lock * w, 0.0), "lower stop damping, moving in (D.3)");
-  equation(tau_nu2 == ifThenElse(noEvent(w > 0.0), nu_lock * w, 0.0), "upper stop damping, moving in (D.5)");
-  equation(tau_lock1 == logistic(-phi, -phi_lock1, decay) * (-(phi - phi_lock1) * k_lock - tau_nu1), "lower stop (D.2)");
-  equation(tau_lock2 == logistic(phi, phi_lock2, decay) * (-(phi - phi_lock2) * k_lock - tau_nu2), "upper stop (D.4)");
+  if (stops.events) {
+    // Appendix D.1: if-branches, with events at every switch.
+    equation(tau_nu1 == ifThenElse(w < 0.0, nu_lock * w, 0.0), "lower stop damping, moving in (D.1)");
+    equation(tau_nu2 == ifThenElse(w > 0.0, nu_lock * w, 0.0), "upper stop damping, moving in (D.1)");
+    equation(tau_lock1 == ifThenElse(phi < phi_lock1, -(phi - phi_lock1) * k_lock - tau_nu1, 0.0), "lower stop (D.1)");
+    equation(tau_lock2 == ifThenElse(phi > phi_lock2, -(phi - phi_lock2) * k_lock - tau_nu2, 0.0), "upper stop (D.1)");
+  } else {
+    equation(tau_nu1 == ifThenElse(noEvent(w < 0.0), nu_lock * w, 0.0), "lower stop damping, moving in (D.3)");
+    equation(tau_nu2 == ifThenElse(noEvent(w > 0.0), nu_lock * w, 0.0), "upper stop damping, moving in (D.5)");
+    equation(tau_lock1 == logistic(-phi, -phi_lock1, decay) * (-(phi - phi_lock1) * k_lock - tau_nu1), "lower stop (D.2)");
+    equation(tau_lock2 == logistic(phi, phi_lock2, decay) * (-(phi - phi_lock2) * k_lock - tau_nu2), "upper stop (D.4)");
+  }
   switch (motorInput) {
     case MotorInput::None:
       equation(tau_motor == 0.0, "no motor");

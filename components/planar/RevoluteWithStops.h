@@ -56,6 +56,14 @@ struct StopParameters {
   double nuLock = 5000.0;                 // [N.m.s/rad]
   double decay = 12000.0;                 // [1/rad]
   double torque = 0.0;                    // [N.m], MotorInput::Parameter only
+  /// The event-based form of appendix D.1 instead of the logistic one: the stops switch on
+  /// and off with if-branches whose relations (phi < phi_lock1, phi > phi_lock2, and the
+  /// direction of motion) generate events, so the integrator stops and restarts at every
+  /// contact with a stop:
+  ///   tau_nu1   = nu_lock w                          if w < 0, else 0
+  ///   tau_lock1 = -(phi - phi_lock1) k_lock - tau_nu1  if phi < phi_lock1, else 0
+  /// and likewise for the upper stop. `decay` is unused in this form.
+  bool events = false;
 };
 
 enum class MotorInput { None, Parameter, Flange };

@@ -2,6 +2,7 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -84,21 +85,38 @@ InitializationResult initializeConsistently(const CompiledModel& model, const st
     for (std::size_t k = 0; k < fixed.size(); ++k) triplets.emplace_back(m + static_cast<int>(k), fixed[k], 1.0);
     Eigen::SparseMatrix<double> J(rows, n);
     J.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SparseMatrix<double> JJt = J * J.transpose();
-    double largest = 0;
-    for (int k = 0; k < JJt.outerSize(); ++k) largest = std::max(largest, JJt.coeff(k, k));
-    // Levenberg-Marquardt damping keeps the step defined for rank-deficient conditions
-    // (redundant fixed starts); it is tiny, so converging iterations stay quadratic.
-    const double mu = 1e-12 * std::max(largest, 1.0);
-    Eigen::SparseMatrix<double> identity(rows, rows);
-    identity.setIdentity();
-    Eigen::SparseMatrix<double> A = JJt + mu * identity;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    if (solver.info() != Eigen::Success) break;
     Eigen::VectorXd rhs(rows);
     for (int k = 0; k < rows; ++k) rhs[k] = -(std::isfinite(r[k]) ? r[k] : 0.0);
-    Eigen::VectorXd z = solver.solve(rhs);
-    Eigen::VectorXd step = J.transpose() * z;  // scaled step
+    Eigen::VectorXd step;  // scaled step
+    bool solved = false;
+    if (rows == n) {
+      // As many conditions as unknowns (the usual case, and always at events): Newton with a
+      // sparse LU of J itself. The normal equations below square J's condition number, which
+      // stiff stops and contacts (1e4..1e5 next to 1) make useless.
+      J.makeCompressed();
+      Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+      lu.analyzePattern(J);
+      lu.factorize(J);
+      if (lu.info() == Eigen::Success) {
+        step = lu.solve(rhs);
+        solved = lu.info() == Eigen::Success && step.allFinite();
+      }
+    }
+    if (!solved) {
+      // Rank-deficient or non-square (free guesses, redundant fixed starts): the minimum-norm
+      // step J^T (J J^T + mu I)^-1 r; the Levenberg-Marquardt damping mu keeps it defined and
+      // is tiny, so converging iterations stay quadratic.
+      Eigen::SparseMatrix<double> JJt = J * J.transpose();
+      double largest = 0;
+      for (int k = 0; k < JJt.outerSize(); ++k) largest = std::max(largest, JJt.coeff(k, k));
+      const double mu = 1e-12 * std::max(largest, 1.0);
+      Eigen::SparseMatrix<double> identity(rows, rows);
+      identity.setIdentity();
+      Eigen::SparseMatrix<double> A = JJt + mu * identity;
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+      if (solver.info() != Eigen::Success) break;
+      step = J.transpose() * solver.solve(rhs);
+    }
     // Backtracking line search on the max-norm of the residuals.
     double lambda = 1.0;
     std::vector<double> trial(n), trialResidual;

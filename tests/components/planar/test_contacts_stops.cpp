@@ -380,5 +380,43 @@ TEST(Sensors, KinematicsForcesAndCentreOfMass) {
 
 TEST(SensorsJacobian, SensedPendulum) { checkResidualAndJacobian(SensedPendulum()); }
 
+// Appendix D.1 (if-branches, events) against D.2 (logistic, event-free): driven into the
+// upper stop by a constant torque, the event form settles exactly where the linear stop
+// spring balances the torque, phi_lock2 + tau/k_lock (to the integration tolerance), and
+// the logistic form within its switch's width (about 1/decay = 8e-5 rad) of it.
+TEST(Stops, EventAndLogisticFormsSettleAlike) {
+  auto settle = [](bool events) {
+    class Rig : public Component {
+     public:
+      explicit Rig(bool events) : Component("") {
+        StopParameters s = rigStops();
+        s.torque = 100.0;
+        s.events = events;
+        auto& world = add<Fixed>("world");
+        auto& joint = add<RevoluteWithStops>("joint", s, MotorInput::Parameter,
+                                             JointStart{.position = 0.0, .fixedPosition = true, .fixedVelocity = true});
+        auto& toCentre = add<FixedTranslation>("rod_a", rodLength / 2);
+        auto& body = add<Body>("rod", rodMass, rodMass * rodLength * rodLength / 12, 0.0);
+        connect(world.frame, joint.frame_a);
+        connect(joint.frame_b, toCentre.frame_a);
+        connect(toCentre.frame_b, body.frame_a);
+      }
+    };
+    SimulationOptions o;
+    o.endTime = 3.0;
+    o.outputInterval = 0.01;
+    o.relativeTolerance = o.absoluteTolerance = 1e-9;
+    const auto r = test_support::simulate(Rig(events), o);
+    return std::make_pair(r.results.series("joint.phi").back(), r.report.statistics.events);
+  };
+  const auto [withEvents, eventCount] = settle(true);
+  const auto [logistic, noEvents] = settle(false);
+  const StopParameters s = rigStops();
+  EXPECT_NEAR(withEvents, s.phiLock2 + 100.0 / s.kLock, 1e-8);
+  EXPECT_NEAR(logistic, withEvents, 1.0 / s.decay);
+  EXPECT_GE(eventCount, 2);  // the initial event and at least the stop's engagement
+  EXPECT_EQ(noEvents, 0);    // no relation outside noEvent(): not even an initial event
+}
+
 }  // namespace
 }  // namespace acausim
