@@ -8,7 +8,7 @@ namespace acausim::models {
 
 const std::vector<ModelDefinition>& registry() {
   static const std::vector<ModelDefinition> models = {
-      resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(), bouncingBallModel(),
+      resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(), bouncingBallModel(), flywheelBipedModel(),
       pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel(),
   };
   return models;

@@ -59,6 +59,7 @@ ModelDefinition massChainModel();
 ModelDefinition chainModel();
 ModelDefinition fourbarModel();
 ModelDefinition bouncingBallModel();
+ModelDefinition flywheelBipedModel();  // models/FlywheelBiped.cpp
 ModelDefinition pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel();  // models/Equivalence.cpp
 
 }  // namespace acausim::models

@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds Release into build/, and runs the main job: the index-3
-# Cartesian pendulum (index reduction, dynamic state selection), writing its CSV and
-# summary JSON under build/demo/. Idempotent.
+# Installs what is missing, builds Release into build/, and runs the main job: the flywheel
+# biped of thesis chapter 4 walking for 40 s (contacts, knee locks, a state machine on
+# events), then the index-3 Cartesian pendulum (index reduction, dynamic state selection).
+# CSVs and summary JSONs go to build/demo/. Idempotent.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 install_missing_packages
 build_release "$ROOT/build"
 OUT="$ROOT/build/demo"
 mkdir -p "$OUT"
 echo
+echo "== flywheel_biped, 40 s (thesis chapter 4) =="
+"$ROOT/build/acausim" run flywheel_biped --t-end 40 --progress \
+  --out "$OUT/flywheel_biped.csv" --summary "$OUT/flywheel_biped.json"
+echo
+echo "== pendulum_cartesian (index 3) =="
 "$ROOT/build/acausim" describe pendulum_cartesian
 echo
 "$ROOT/build/acausim" run pendulum_cartesian --t-end 10 --rtol 1e-10 --atol 1e-10 \
@@ -15,4 +21,4 @@ echo
 echo
 "$ROOT/build/acausim" run resistor_voltage --quiet --summary "$OUT/resistor_voltage.json"
 "$ROOT/build/acausim" run resistor_current --quiet --summary "$OUT/resistor_current.json"
-echo "results: $OUT/pendulum_cartesian.csv, $OUT/pendulum_cartesian.json, $OUT/resistor_*.json"
+echo "results in $OUT: flywheel_biped.csv/.json, pendulum_cartesian.csv/.json, resistor_*.json"

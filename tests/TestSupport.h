@@ -62,7 +62,11 @@ inline double jacobianFiniteDifferenceError(const CompiledModel& m, const std::v
     m.residualTape.evaluate(work.data());
     m.residualTape.gatherOutputs(work.data(), minus.data());
     const double fd = (plus[e] - minus[e]) / (2 * h);
-    worst = std::max(worst, std::fabs(fd - symbolic[k]) / (1.0 + std::fabs(symbolic[k])));
+    // A central difference cannot resolve a derivative below its rounding error,
+    // about eps |F| / h: at random points some residuals are huge (exponential contact laws),
+    // so that part of the difference is forgiven, and only that part.
+    const double rounding = 10 * 2.2e-16 * std::max(std::fabs(plus[e]), std::fabs(minus[e])) / h;
+    worst = std::max(worst, std::max(0.0, std::fabs(fd - symbolic[k]) - rounding) / (1.0 + std::fabs(symbolic[k])));
   }
   return worst;
 }

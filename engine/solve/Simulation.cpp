@@ -800,9 +800,15 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
       // failures. The point itself is consistent: it was accepted.
       restartsHere = t > restartTime ? 1 : restartsHere + 1;
       restartTime = t;
-      check(IDAGetDky(s.ida, t, 0, s.scratchY), "IDAGetDky");
-      check(IDAGetDky(s.ida, t, 1, s.scratchYp), "IDAGetDky");
-      s.scatter(s.residualWork, t, N_VGetArrayPointer(s.scratchY), N_VGetArrayPointer(s.scratchYp));
+      // The last accepted point: from the interpolant if this session took a step, else the
+      // point the session started from (still in residualWork).
+      long sessionSteps = 0;
+      IDAGetNumSteps(s.ida, &sessionSteps);
+      if (sessionSteps > 0) {
+        check(IDAGetDky(s.ida, t, 0, s.scratchY), "IDAGetDky");
+        check(IDAGetDky(s.ida, t, 1, s.scratchYp), "IDAGetDky");
+        s.scatter(s.residualWork, t, N_VGetArrayPointer(s.scratchY), N_VGetArrayPointer(s.scratchYp));
+      }
       ++s.accumulated.restarts;
       if (s.checkSelection) s.reselectIfBetter(t, true);
       s.nonFiniteEquation = -1;

@@ -1,0 +1,347 @@
+// The flywheel biped of thesis chapter 4 (issue 6): a flywheel for a body, two legs hinged
+// concentrically at the hip, knees with locks, point feet, hips and knees actuated, walking
+// with linear PD laws designed from the equivalent inverted pendulum about the stance foot.
+//
+// Mechanism (Table 4.1): flywheel Body at the hip, 1 kg, 0.01 kg.m2; per leg a thigh of
+// 0.37 m and a shin of 0.35 m (massless FixedTranslations along the leg's -y axis) with a
+// 1 kg PointMass at each link's middle (5 kg in all). Hips: biped::TorqueRevolute between
+// flywheel and thigh. Knees: biped::KneeJoint (lock of eq 4.22). Feet: biped::FootContact
+// (eqs 4.20-4.21, anchored at the touch-down point by a when-clause).
+//
+// Angles (all CCW-positive absolute angles psi are those of the thighs from the downward
+// vertical; the robot walks towards +x):
+//   gamma = atan2(x_hip - x_foot, y_hip - y_foot) of the stance leg: positive when the hip
+//           is ahead of the stance foot; it runs from -theta_s/2 to +theta_s/2 in a step.
+//   theta = psi_swing - psi_stance, the angle between the thighs (hip-actuated).
+//   alpha = knee flexion (KneeJoint), 0 straight, positive folded.
+// Control laws (torques on the thigh CCW, on the shin in the flexing direction; reactions on
+// the flywheel resp. the thigh). M: all masses, r_i their positions, f: stance foot, h: hip:
+//   swing hip   (4.7):  u_sw  = -kp (theta - theta_s) - kd theta' + g sum_leg m_i (x_i - x_h)
+//                       kp = I_leg (7/(c t_s))^2, kd = 2 sqrt(kp I_leg)              (4.11-4.13)
+//                       I_leg = sum_leg m_i |r_i - r_h|^2, recomputed continuously
+//   swing knee:         u_ksw = -k_kp (alpha - f(s) + knee_offset) - k_kd alpha'
+//                               - g m_shin (x_shin - x_knee)
+//                       f(s) = A s exp(-b s), s = progress of the step (0..1) + knee_s0:
+//                       knee_phase = 0: s = (gamma + theta_s/2)/theta_s + knee_s0 (thesis f(gamma))
+//                       knee_phase = 1: s = (theta + theta_s)/(2 theta_s) + knee_s0 (default; the swing
+//                       leg's own progress: coupled to gamma the knee straightened before
+//                       the swing leg was through and the foot scuffed and planted early)
+//   stance knee:        u_kst = -k_kp (alpha + knee_press) - k_kd alpha'   (held in its lock)
+//   stance hip  (4.15): u_st  = kpo (gamma - gamma*) + kdo gamma' + g sum_all m_i (x_i - x_f)
+//                               - [tau_f_comp u_sw + (1 - tau_f_comp) g sum_swingleg m_i (x_i - x_h)]
+//                               + k_fw w_fly
+//                       kpo = I_rob (7/t_s)^2, kdo = 2 sqrt(kpo I_rob)               (4.18-4.19)
+//                       I_rob = sum_all m_i |r_i - r_f|^2 (the flywheel's own 0.01 kg.m2
+//                       spins in its bearing and is not part of the pendulum's inertia)
+//                       gamma* = theta_s/2 + margin + k_w_gamma w_fly
+// Derivation of the stance law: the whole robot's angular momentum about the stance foot
+// changes only by gravity's moment (a point foot takes no moment). Taking the flywheel's spin
+// I_fw w_fly out, the rest changes by gravity plus the sum of BOTH hip torques, so
+//   I_rob gamma'' = g sum m_i (x_i - x_f) - u_st - u_sw + (swing leg's own rotation, tau_d).
+// The swing hip torque's gravity part holds the swing leg up; its PD part mostly goes into
+// the swing leg's own rotation (tau_d). Default tau_f_comp = 0 subtracts the gravity part
+// only (with no swing term at all gamma settled ~0.05 rad short of gamma* and no step came); 1 is the
+// printed "- tau_f" (it walks too: 39 steps, theta_td 0.309 rad, period ~0.83 s, flywheel
+// -95 rad/s per step, until the engine's IDAGetDky failure at 33 s).
+// Choices where the printed text is silent or misleading (THESIS_GUIDE.md, chapter-4 pitfalls):
+//  - The "- tau_k" of (4.14) and (4.15) are left out: the knee torque is internal to the leg
+//    (it acts on the thigh and the shin in opposite senses, with no net torque on the leg
+//    about the hip and none on the flywheel).
+//  - gamma* = theta_s/2 + margin (margin 0.005 rad): with the margin exactly 0 both loops steer
+//    to the double-stance pose where the swing foot is exactly at floor height.
+//  - The stance knee is pressed into its lock (knee_press), the swing knee's set-point is
+//    offset by knee_offset below f(s) so that it locks before touch-down.
+//  - Gravity sign (4.17 repeats the term) and gamma's sign follow the derivation above.
+//  - knee_phase = 0 (the printed f(gamma)) walks 6 steps, then a solver failure at 3.1 s.
+//  - Not given in the thesis, chosen here: c = 0.5, A = 18 rad, b = 5, knee_s0 = 0.05,
+//    k_kp = 30 N.m/rad, k_kd = 2 N.m.s/rad, knee lock 2000 N.m/rad / 20 N.m.s/rad, floor
+//    k = k_t = 5e4 N/m, b = b_t = 700 N.s/m (about 1 mm penetration; a 1e4 N/m floor's 5 mm
+//    ate the swing foot's clearance and it scuffed and planted).
+// State machine: the discrete `stance` (0: left foot stance, 1: right) swaps when the swing
+// foot goes below the floor ahead of the hip with theta > td_theta_frac theta_s (a scuff of
+// the swing foot earlier in the swing does not swap the roles), at least t_min_frac * t_s
+// after the last swap. It records steps, t_td, theta_td = |theta| and w_fly_td at each swap.
+// Initial pose: knees flexed 1e-3 rad (off the lock's switch alpha < 0), thighs at
+// +-theta0/2 (theta0 = 0.3 rad, fixed, independent of theta_s), left foot ahead (stance), both
+// feet 0.1 mm above the floor, at rest. The controllers ramp in over ramp_time = 0.02 s.
+// Fallen: hip below half the leg length or a knee below the floor: the run terminates.
+//
+// Results (`acausim run flywheel_biped --t-end 40 --summary s.json`, defaults, 7 s wall on a
+// loaded 2-core machine, 0.17 s per simulated second): 67 steps, not fallen; theta at
+// touch-down 0.2959 +- 0.0020 rad (1.4 % below theta_s = 0.3); period 0.594 +- 0.007 s for
+// t_s = 1.5 s commanded (thesis: 1.09 s); 12.55 m, 0.31 m/s. The gait is a clean limit cycle
+// from the third step on. The period is short because the touch-down comes when the swing
+// foot reaches the floor, not when gamma reaches theta_s/2: with the margin the foot lands
+// as soon as gamma is just past theta_s/2, which the critically damped stance loop (7/t_s =
+// 4.7 rad/s, started each step with the momentum of the last) reaches in about 0.6 s; the
+// thesis's t_s sets the stance loop's time constant, not the step time. The thesis's 1.09 s
+// points to the same mechanism with a softer approach (its margin, floor and lock unknown).
+// Flywheel: its speed grows by -27.0 rad/s per step (to -1733 rad/s at 40 s): nothing in the
+// controller manages its momentum (§4.5.1).
+// Sweep theta_s x t_s (40 s runs; "fails" = the run stopped with a solver error):
+//   theta_s \ t_s   1.0                 1.5               2.0
+//   0.20            fails at 0.02 s     fails at 0.02 s   fails at 0.02 s  (re-init, start pose)
+//   0.25            7 steps, fails 3.5  0 steps (stalls)  0 steps (stalls)
+//   0.30            28 steps, fails 16  67 steps, walks   57 steps, walks
+//   0.35            5 steps, fails 3.3  3 steps, fails 2.4  20 steps, fails 16.3
+// Bounded-flywheel options (beyond the thesis, §4.5.1), both 0 by default: k_fw adds a torque
+// k_fw w_fly to the stance hip law; k_w_gamma shifts the stance set-point by k_w_gamma w_fly.
+// NEITHER BOUNDS THE SPEED YET: the stance loop cancels the k_fw torque (speed still grows,
+// gait stalls after 5-33 steps for k_fw = 1e-4 .. 1e-2), and k_w_gamma = +-3e-5 .. +-1e-4
+// let it grow to 1800-2500 rad/s with the gait stalling after 12-23 steps. The growth rises
+// with the margin (-27 rad/s per step at 0.005 rad, about -90 at 0.04), and a margin near 0
+// gives no touch-down, so a set-point shift alone cannot bring it to zero; the momentum must
+// be managed by another gait variable (open).
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "components/biped/FootContact.h"
+#include "components/biped/Joints.h"
+#include "components/planar/Body.h"
+#include "components/planar/FixedTranslation.h"
+#include "models/Registry.h"
+
+namespace acausim::models {
+
+namespace {
+
+using namespace acausim::components;
+using namespace acausim::components::planar;
+using namespace acausim::components::biped;
+
+constexpr double kThigh = 0.37, kShin = 0.35, kMass = 1.0, kFlywheelInertia = 0.01;
+constexpr double kTheta0 = 0.3;           // initial aperture [rad]
+constexpr double kKnee0 = 1e-3;           // initial knee flexion [rad], just off the lock's switch
+
+struct Leg {
+  TorqueRevolute* hip;
+  PointMass* thighMass;
+  KneeJoint* knee;
+  PointMass* shinMass;
+  FootContact* foot;
+  Expression psi;  // absolute thigh angle
+};
+
+class FlywheelBiped : public Component {
+ public:
+  FlywheelBiped() : Component("") {
+    const Expression thetaS = parameter("theta_s", 0.3, {.unit = "rad", .description = "aperture of the legs at touch-down"});
+    const Expression tS = parameter("t_s", 1.5, {.unit = "s", .description = "commanded step period"});
+    const Expression c = parameter("c", 0.5, {.unit = "1", .description = "swing time fraction t_f = c t_s (4.6)", .min = 0.0, .max = 1.0});
+    const Expression margin = parameter("margin", 0.005, {.unit = "rad", .description = "stance set-point past theta_s/2"});
+    const Expression A = parameter("A", 18.0, {.unit = "rad", .description = "knee profile f(s) = A s exp(-b s)"});
+    const Expression bK = parameter("b", 5.0, {.unit = "1", .description = "knee profile decay"});
+    const Expression kkp = parameter("k_kp", 30.0, {.unit = "N.m/rad", .description = "knee stiffness gain"});
+    const Expression kkd = parameter("k_kd", 2.0, {.unit = "N.m.s/rad", .description = "knee damping gain"});
+    const Expression kneeOffset = parameter("knee_offset", 0.03, {.unit = "rad", .description = "swing knee set-point below f(s)"});
+    const Expression kneePress = parameter("knee_press", 0.1, {.unit = "rad", .description = "stance knee set-point past the lock"});
+    const Expression kFw = parameter("k_fw", 0.0, {.unit = "N.m.s/rad", .description = "flywheel-speed term (0: thesis controller)"});
+    const Expression kWGamma = parameter("k_w_gamma", 0.0, {.unit = "rad.s/rad", .description = "stance set-point shift per flywheel speed (0: thesis controller)"});
+    const Expression tMin = parameter("t_min_frac", 0.3, {.unit = "1", .description = "earliest touch-down after the last, fraction of t_s"});
+    const Expression tauFComp = parameter("tau_f_comp", 0.0, {.unit = "1", .description = "stance law subtracts the swing hip torque: 0 its gravity part, 1 all of it (4.15)"});
+    const Expression tdThetaFrac = parameter("td_theta_frac", 0.8, {.unit = "1", .description = "a touch-down swaps the roles only once theta > td_theta_frac theta_s"});
+    const Expression kneePhase = parameter("knee_phase", 1.0, {.unit = "1", .description = "knee profile argument: 0 gamma + theta_s/2 (thesis), 1 (theta + theta_s)/2"});
+    const Expression kneeS0 = parameter("knee_s0", 0.05, {.unit = "1", .description = "offset of the knee profile's argument (bend from the first instant)"});
+    const Expression g = parameter("g", standardGravity, {.unit = "m/s2", .description = "gravity used by the controllers"});
+
+    const double l = kThigh + kShin;
+    // Feet 0.1 mm above the floor at the start: a start inside the floor would put the
+    // contact's switch (a jump of k_t |x - x_td|) into the consistent initialization.
+    const double hipHeight = l * std::cos(0.5 * kTheta0) + 1e-4;
+    fly_ = &add<Body>("flywheel", kMass, kFlywheelInertia, standardGravity,
+                      BodyStart{.x = 0.0, .y = hipHeight, .phi = 0.0, .fixedPosition = true, .fixedVelocity = true});
+    legs_[0] = addLeg("L", +0.5 * kTheta0, hipHeight);
+    legs_[1] = addLeg("R", -0.5 * kTheta0, hipHeight);
+    const Body& fly = *fly_;
+
+    const Expression stance = discrete("stance", 0.0, "1", "stance leg: 0 left, 1 right");
+    const Expression steps = discrete("steps", 0.0, "1", "touch-downs so far");
+    const Expression tTd = discrete("t_td", 0.0, "s", "time of the last touch-down");
+    const Expression thetaTd = discrete("theta_td", 0.0, "rad", "|theta| at the last touch-down");
+    const Expression wTd = discrete("w_fly_td", 0.0, "rad/s", "flywheel speed at the last touch-down");
+    const Expression fell = discrete("fell", 0.0, "1", "1 once the robot has fallen");
+    const Expression sL = 1.0 - stance, sR = stance;  // 1 while that leg is the stance leg
+
+    // ---- per-role laws, for (stance, swing) = (L, R) and (R, L) ----
+    struct Laws {
+      Expression uSt, uSw, uKst, uKsw, gamma, gammaDot, theta, thetaDot, ySw, xSwAhead;
+    };
+    auto laws = [&](const Leg& st, const Leg& sw) {
+      Laws r;
+      const Expression xf = st.foot->frame_a.x, yf = st.foot->frame_a.y;
+      const Expression dx = fly.x - xf, dy = fly.y - yf;
+      r.gamma = atan2(dx, dy);
+      r.gammaDot = ((fly.vx - st.foot->vx) * dy - dx * (fly.vy - st.foot->vy)) / (dx * dx + dy * dy);
+      r.theta = sw.psi - st.psi;
+      r.thetaDot = sw.hip->w - st.hip->w;
+      // swing hip (4.7, 4.11-4.13)
+      auto sq = [](const Expression& a, const Expression& b) { return a * a + b * b; };
+      const Expression iLeg = kMass * sq(sw.thighMass->x - fly.x, sw.thighMass->y - fly.y) + kMass * sq(sw.shinMass->x - fly.x, sw.shinMass->y - fly.y);
+      const Expression omegaSw = 7.0 / (c * tS);
+      const Expression kp = iLeg * omegaSw * omegaSw, kd = 2.0 * iLeg * omegaSw;
+      const Expression gSw = g * kMass * ((sw.thighMass->x - fly.x) + (sw.shinMass->x - fly.x));
+      r.uSw = -kp * (r.theta - thetaS) - kd * r.thetaDot + gSw;
+      // swing knee
+      const Expression s = (1.0 - kneePhase) * (r.gamma + 0.5 * thetaS) / thetaS + kneePhase * (r.theta + thetaS) / (2.0 * thetaS) + kneeS0;
+      const Expression fs = A * s * exp(-bK * s);
+      const Expression gKnee = -g * kMass * (sw.shinMass->x - sw.knee->frame_a.x);
+      r.uKsw = -kkp * (sw.knee->alpha - fs + kneeOffset) - kkd * sw.knee->alphaDot + gKnee;
+      // stance knee: held straight, pressed into its lock
+      r.uKst = -kkp * (st.knee->alpha + kneePress) - kkd * st.knee->alphaDot;
+      // stance hip (4.15, 4.18-4.19)
+      const Expression iRob = kMass * (sq(fly.x - xf, fly.y - yf) + sq(st.thighMass->x - xf, st.thighMass->y - yf) + sq(st.shinMass->x - xf, st.shinMass->y - yf) +
+                                       sq(sw.thighMass->x - xf, sw.thighMass->y - yf) + sq(sw.shinMass->x - xf, sw.shinMass->y - yf));
+      const Expression omegaSt = 7.0 / tS;
+      const Expression kpo = iRob * omegaSt * omegaSt, kdo = 2.0 * iRob * omegaSt;
+      const Expression gRob = g * kMass * ((fly.x - xf) + (st.thighMass->x - xf) + (st.shinMass->x - xf) + (sw.thighMass->x - xf) + (sw.shinMass->x - xf));
+      // (4.15)'s "- tau_f": the swing hip torque also reacts on the flywheel. tau_f_comp = 0
+      // subtracts only its gravity part gSw (the swing leg's weight is then carried as if at
+      // the hip), tau_f_comp = 1 the whole swing torque as printed.
+      const Expression swingComp = tauFComp * r.uSw + (1.0 - tauFComp) * gSw;
+      r.uSt = kpo * (r.gamma - (0.5 * thetaS + margin + kWGamma * fly.w)) + kdo * r.gammaDot + gRob - swingComp + kFw * fly.w;
+      r.ySw = sw.foot->frame_a.y;
+      r.xSwAhead = sw.foot->frame_a.x - fly.x;
+      return r;
+    };
+    const Laws lw = laws(legs_[0], legs_[1]);  // left stance
+    const Laws rw = laws(legs_[1], legs_[0]);  // right stance
+    auto mix = [&](const Expression& leftStance, const Expression& rightStance) { return sL * leftStance + sR * rightStance; };
+
+    // The controllers switch on over the first ramp_time seconds (C1 smooth step from 0): at
+    // t = 0 the torques are 0, which keeps the gains' nonlinear dependence on the pose out of
+    // the consistent initialization (the Gauss-Newton iteration stalls with them).
+    const Expression rampTime = parameter("ramp_time", 0.02, {.unit = "s", .description = "controllers switch on over this time", .min = 1e-6});
+    const Expression ramp = smoothStep(time(), rampTime);
+    equation(legs_[0].hip->u == ramp * mix(lw.uSt, rw.uSw), "left hip torque");
+    equation(legs_[1].hip->u == ramp * mix(lw.uSw, rw.uSt), "right hip torque");
+    equation(legs_[0].knee->u == ramp * mix(lw.uKst, rw.uKsw), "left knee torque");
+    equation(legs_[1].knee->u == ramp * mix(lw.uKsw, rw.uKst), "right knee torque");
+
+    // ---- outputs ----
+    auto output = [&](const std::string& name, const Expression& value, const std::string& unit, const std::string& description) {
+      const Expression v = variable(name, {.unit = unit, .description = description});
+      equation(v == value, "output " + name);
+    };
+    output("theta", mix(lw.theta, rw.theta), "rad", "angle between the thighs, from the stance leg");
+    output("gamma", mix(lw.gamma, rw.gamma), "rad", "stance leg angle from the vertical");
+    output("alpha", mix(legs_[1].knee->alpha, legs_[0].knee->alpha), "rad", "swing knee flexion");
+    output("alpha_L", legs_[0].knee->alpha, "rad", "left knee flexion");
+    output("alpha_R", legs_[1].knee->alpha, "rad", "right knee flexion");
+    output("fn_L", legs_[0].foot->fn, "N", "left normal force");
+    output("fn_R", legs_[1].foot->fn, "N", "right normal force");
+    output("ft_L", legs_[0].foot->ft, "N", "left tangential force");
+    output("ft_R", legs_[1].foot->ft, "N", "right tangential force");
+    output("w_fly", fly.w, "rad/s", "flywheel speed");
+    output("hip_x", fly.x, "m", "hip position x");
+    output("hip_y", fly.y, "m", "hip position y");
+    Expression energy = fly.kineticEnergy() + fly.potentialEnergy();
+    Expression power = 0.0;
+    for (const Leg& leg : legs_) {
+      energy += leg.thighMass->kineticEnergy() + leg.thighMass->potentialEnergy() + leg.shinMass->kineticEnergy() + leg.shinMass->potentialEnergy();
+      power += leg.hip->u * leg.hip->w + leg.knee->u * leg.knee->alphaDot;
+    }
+    output("E", energy, "J", "mechanical energy (kinetic + potential)");
+    output("P_act", power, "W", "power of the hip and knee actuators");
+
+    // ---- state machine: swap roles at touch-down ----
+    const Expression ySw = mix(lw.ySw, rw.ySw), ahead = mix(lw.xSwAhead, rw.xSwAhead);
+    const Expression thetaNow = mix(lw.theta, rw.theta);
+    when(ySw < 0.0 && ahead > 0.0 && thetaNow > tdThetaFrac * thetaS && time() - tTd > tMin * tS,
+         {assign(stance, 1.0 - pre(stance)), assign(steps, pre(steps) + 1.0), assign(tTd, time()),
+          assign(thetaTd, abs(legs_[0].psi - legs_[1].psi)), assign(wTd, fly.w)},
+         "touch-down: swap stance and swing");
+    when(fly.y < 0.5 * l || legs_[0].knee->frame_a.y < 0.0 || legs_[1].knee->frame_a.y < 0.0,
+         {assign(fell, 1.0), terminate("fell")}, "fall");
+  }
+
+ private:
+  Leg addLeg(const std::string& side, double psi0, double hipHeight) {
+    Leg leg{};
+    leg.hip = &add<TorqueRevolute>("hip" + side, JointStart{.position = psi0, .velocity = 0.0, .fixedPosition = true, .fixedVelocity = true});
+    auto& thighA = add<FixedTranslation>("thigh" + side + "_a", 0.0, -0.5 * kThigh);
+    const double s = std::sin(psi0), co = std::cos(psi0);
+    leg.thighMass = &add<PointMass>("thigh" + side, kMass, standardGravity, BodyStart{.x = 0.5 * kThigh * s, .y = hipHeight - 0.5 * kThigh * co});
+    auto& thighB = add<FixedTranslation>("thigh" + side + "_b", 0.0, -0.5 * kThigh);
+    leg.knee = &add<KneeJoint>("knee" + side, KneeLockOptions{}, JointStart{.position = -kKnee0, .velocity = 0.0, .fixedPosition = true, .fixedVelocity = true});
+    auto& shinA = add<FixedTranslation>("shin" + side + "_a", 0.0, -0.5 * kShin);
+    leg.shinMass = &add<PointMass>("shin" + side, kMass, standardGravity, BodyStart{.x = (kThigh + 0.5 * kShin) * s, .y = hipHeight - (kThigh + 0.5 * kShin) * co});
+    auto& shinB = add<FixedTranslation>("shin" + side + "_b", 0.0, -0.5 * kShin);
+    leg.foot = &add<FootContact>("foot" + side, FootContactOptions{.k = 5e4, .b = 700.0, .kt = 5e4, .bt = 700.0, .xTd0 = (kThigh + kShin) * s});
+    connect(fly_->frame_a, leg.hip->frame_a);
+    connect(leg.hip->frame_b, thighA.frame_a);
+    connect(thighA.frame_b, leg.thighMass->frame_a);
+    connect(thighA.frame_b, thighB.frame_a);
+    connect(thighB.frame_b, leg.knee->frame_a);
+    connect(leg.knee->frame_b, shinA.frame_a);
+    connect(shinA.frame_b, leg.shinMass->frame_a);
+    connect(shinA.frame_b, shinB.frame_a);
+    connect(shinB.frame_b, leg.foot->frame_a);
+    // The thigh's absolute angle from positions, not as flywheel.phi + hip.phi: the flywheel
+    // spins up to hundreds of rad/s, both angles grow to thousands of rad, and their sum's
+    // round-off (1e-12 rad), amplified by the gains, broke the re-initialization's 1e-10
+    // tolerance at touch-down after ~30 steps.
+    leg.psi = atan2(leg.knee->frame_a.x - fly_->x, fly_->y - leg.knee->frame_a.y);
+    return leg;
+  }
+
+  Body* fly_ = nullptr;
+  Leg legs_[2];
+};
+
+double mean(const std::vector<double>& v) { return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+double stddev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+ModelDefinition flywheelBipedModel() {
+  ModelDefinition m;
+  m.name = "flywheel_biped";
+  m.description = "thesis ch. 4: flywheel biped (Table 4.1) walking with PD laws from the equivalent inverted pendulum";
+  m.build = [](const StructuralValues&) { return std::make_unique<FlywheelBiped>(); };
+  m.defaults.endTime = 40.0;
+  m.defaults.outputInterval = 0.01;
+  // Tight tolerances: the re-initialization at each event holds the states, which must meet
+  // the index-reduced constraints to better than its 1e-10 (it failed at rtol 1e-6).
+  m.defaults.relativeTolerance = 1e-8;
+  m.defaults.absoluteTolerance = 1e-9;
+  m.summarize = [](const ResultTable& r, const ParameterValues&, RunSummary& s) {
+    const auto t = r.times();
+    const auto steps = r.series("steps"), tTd = r.series("t_td"), thetaTd = r.series("theta_td"), wTd = r.series("w_fly_td");
+    const auto hipX = r.series("hip_x"), wFly = r.series("w_fly"), fell = r.series("fell"), hipY = r.series("hip_y");
+    std::vector<double> thetas, times, speeds;
+    for (std::size_t i = 1; i < steps.size(); ++i)
+      if (steps[i] != steps[i - 1]) {
+        thetas.push_back(thetaTd[i]);
+        times.push_back(tTd[i]);
+        speeds.push_back(wTd[i]);
+      }
+    std::vector<double> periods;
+    for (std::size_t i = 1; i < times.size(); ++i) periods.push_back(times[i] - times[i - 1]);
+    const double n = steps.empty() ? 0.0 : steps.back();
+    s.figures["steps"] = n;
+    const bool fallen = (!fell.empty() && fell.back() > 0.5) || (!hipY.empty() && hipY.back() < 0.5 * (kThigh + kShin));
+    s.flags["fell"] = fallen ? "true" : "false";
+    s.figures["theta_td_mean"] = mean(thetas);
+    s.figures["theta_td_std"] = stddev(thetas);
+    s.figures["period_mean"] = mean(periods);
+    s.figures["period_std"] = stddev(periods);
+    s.figures["distance"] = hipX.empty() ? 0.0 : hipX.back() - hipX.front();
+    s.figures["speed_mean"] = t.size() < 2 ? 0.0 : s.figures["distance"] / (t.back() - t.front());
+    double wMax = 0.0;
+    for (double w : wFly) wMax = std::max(wMax, std::abs(w));
+    s.figures["flywheel_speed_max"] = wMax;
+    s.figures["flywheel_speed_growth_per_step"] = speeds.size() < 2 ? 0.0 : (speeds.back() - speeds.front()) / static_cast<double>(speeds.size() - 1);
+    s.figures["flywheel_speed_at_last_touchdown"] = speeds.empty() ? 0.0 : speeds.back();
+  };
+  return m;
+}
+
+}  // namespace acausim::models
