@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cstdio>
 
+#include "components/biped/FootContact.h"
 #include "components/control/Blocks.h"
+#include "components/planar/PointContact.h"
 #include "components/planar/Body.h"
 #include "components/planar/FixedTranslation.h"
 #include "components/planar/RevoluteWithStops.h"
@@ -61,6 +63,30 @@ class Drop : public Component {
   }
 };
 
+// A 1 kg body dropped from 0.05 m with 0.3 m/s sideways onto the floor through the thesis's
+// contacts: C.2 (linear spring-damper with the tangential spring anchored at the touch-down
+// point recorded by an event, components/biped/FootContact) vs C.3 (exponential law with the
+// logistic switch, no events, components/planar/PointContact). 1 s.
+class BodyDrop : public Component {
+ public:
+  explicit BodyDrop(bool sticky) : Component("") {
+    BodyStart start;
+    start.y = 0.05;
+    start.vx = 0.3;
+    start.fixedPosition = start.fixedVelocity = true;
+    auto& body = add<Body>("body", 1.0, 0.01, 9.81, start);
+    if (sticky) {
+      biped::FootContactOptions o;
+      o.xTd0 = 0.0;
+      auto& contact = add<biped::FootContact>("contact", o);
+      connect(body.frame_a, contact.frame_a);
+    } else {
+      auto& contact = add<PointContact>("contact", ContinuousContactOptions{});
+      connect(body.frame_a, contact.frame_a);
+    }
+  }
+};
+
 struct Row {
   const char* name;
   double seconds;
@@ -94,6 +120,8 @@ int main() {
     rows.push_back(measure(tol == 1e-6 ? "stop D.2 (logistic), rtol 1e-6" : "stop D.2 (logistic), rtol 1e-9", StopRig(false), 4.0, tol));
     rows.push_back(measure(tol == 1e-6 ? "contact, events, rtol 1e-6" : "contact, events, rtol 1e-9", Drop(true), 1.0, tol));
     rows.push_back(measure(tol == 1e-6 ? "contact, logistic (C.3), rtol 1e-6" : "contact, logistic (C.3), rtol 1e-9", Drop(false), 1.0, tol));
+    rows.push_back(measure(tol == 1e-6 ? "body on C.2 sticky contact (events), rtol 1e-6" : "body on C.2 sticky contact (events), rtol 1e-9", BodyDrop(true), 1.0, tol));
+    rows.push_back(measure(tol == 1e-6 ? "body on C.3 contact (logistic), rtol 1e-6" : "body on C.3 contact (logistic), rtol 1e-9", BodyDrop(false), 1.0, tol));
   }
   std::printf("| model | wall [ms] | steps | residual evals | Jacobian evals | events |\n|---|---:|---:|---:|---:|---:|\n");
   for (const auto& r : rows)

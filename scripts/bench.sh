@@ -45,10 +45,10 @@ echo "bench.sh: running the hybrid and sweep benchmarks"
   echo "## Events vs logistic switches (issue 3)"
   echo
   echo "\`build/bench/acausim_hybrid_bench\` (bench/hybrid_bench.cpp): the same stop (thesis D.1"
-  echo "if-branches with events vs D.2 logistic) and the same stiff contact (event-switched"
-  echo "linear law vs the C.3-style logistic switch), best wall time of five runs, outputs every"
-  echo "0.01 s. The thesis chose the logistic forms for efficiency; here the event forms need"
-  echo "fewer residual evaluations: compare the columns rather than trust the claim."
+  echo "if-branches with events vs D.2 logistic), the same stiff contact (event-switched linear law"
+  echo "vs the C.3-style logistic switch), and a body dropped sideways on the thesis's contacts (C.2,"
+  echo "sticky, touch-down anchored by an event, vs C.3, logistic), best wall time of five runs,"
+  echo "outputs every 0.01 s. Compare the columns rather than trust the thesis's efficiency claim."
   echo
   "$build/bench/acausim_hybrid_bench"
   echo
