@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <cmath>
@@ -27,7 +29,9 @@ std::string readFile(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
-std::string temporary(const std::string& name) { return ::testing::TempDir() + "acausim_cli_" + name; }
+std::string temporary(const std::string& name) {
+  return ::testing::TempDir() + "acausim_cli_" + std::to_string(::getpid()) + "_" + name;  // one set per test process
+}
 }  // namespace
 
 TEST(CommandLine, ListsOneModelPerLine) {

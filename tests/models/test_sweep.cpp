@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string temporaryDir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("acausim_sweep_" + name);
+  // One folder per test process: two test runs at once (a CI run beside a sanitizer run)
+  // must not share a sweep directory.
+  const fs::path p = fs::path(::testing::TempDir()) / ("acausim_sweep_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   return p.string();
 }
