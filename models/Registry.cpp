@@ -10,6 +10,8 @@ const std::vector<ModelDefinition>& registry() {
   static const std::vector<ModelDefinition> models = {
       resistorVoltageModel(), resistorCurrentModel(), pendulumCartesianModel(), massSpringDamperModel(), massChainModel(), chainModel(), fourbarModel(), bouncingBallModel(), flywheelBipedModel(),
       pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel(),
+      capturePointModel(), rimlessWheelModel(),
+      pendulumOnBaseModel(),
   };
   return models;
 }

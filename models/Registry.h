@@ -61,5 +61,7 @@ ModelDefinition fourbarModel();
 ModelDefinition bouncingBallModel();
 ModelDefinition flywheelBipedModel();  // models/FlywheelBiped.cpp
 ModelDefinition pendulumVsReactionWheelModel(), batPercussionModel(), twoMassEquivalentModel(), appendixBMechanismModel();  // models/Equivalence.cpp
+ModelDefinition capturePointModel(), rimlessWheelModel();  // models/CapturePoint.cpp, models/RimlessWheel.cpp
+ModelDefinition pendulumOnBaseModel();  // models/PendulumOnBase.cpp
 
 }  // namespace acausim::models
