@@ -15,6 +15,11 @@ add_executable(acausim_hybrid_bench hybrid_bench.cpp)
 target_link_libraries(acausim_hybrid_bench PRIVATE acausim_models)
 target_include_directories(acausim_hybrid_bench PRIVATE ${PROJECT_SOURCE_DIR})
 
+# Wall time to simulate 20 steps of the flywheel biped (issue 6): a plain program.
+add_executable(acausim_biped_bench biped_bench.cpp)
+target_link_libraries(acausim_biped_bench PRIVATE acausim_models)
+target_include_directories(acausim_biped_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "acausim: Google Benchmark not found; bench/ is not built")

@@ -78,20 +78,53 @@
 // points to the same mechanism with a softer approach (its margin, floor and lock unknown).
 // Flywheel: its speed grows by -27.0 rad/s per step (to -1733 rad/s at 40 s): nothing in the
 // controller manages its momentum (§4.5.1).
-// Sweep theta_s x t_s (40 s runs; "fails" = the run stopped with a solver error):
-//   theta_s \ t_s   1.0                 1.5               2.0
-//   0.20            fails at 0.02 s     fails at 0.02 s   fails at 0.02 s  (re-init, start pose)
-//   0.25            7 steps, fails 3.5  0 steps (stalls)  0 steps (stalls)
-//   0.30            28 steps, fails 16  67 steps, walks   57 steps, walks
-//   0.35            5 steps, fails 3.3  3 steps, fails 2.4  20 steps, fails 16.3
-// Bounded-flywheel options (beyond the thesis, §4.5.1), both 0 by default: k_fw adds a torque
-// k_fw w_fly to the stance hip law; k_w_gamma shifts the stance set-point by k_w_gamma w_fly.
-// NEITHER BOUNDS THE SPEED YET: the stance loop cancels the k_fw torque (speed still grows,
-// gait stalls after 5-33 steps for k_fw = 1e-4 .. 1e-2), and k_w_gamma = +-3e-5 .. +-1e-4
-// let it grow to 1800-2500 rad/s with the gait stalling after 12-23 steps. The growth rises
-// with the margin (-27 rad/s per step at 0.005 rad, about -90 at 0.04), and a margin near 0
-// gives no touch-down, so a set-point shift alone cannot bring it to zero; the momentum must
-// be managed by another gait variable (open).
+// Sweep theta_s x t_s (40 s runs, regenerated with `acausim sweep` of the 12 cells, --jobs 2;
+// asserted by tests/models/test_flywheel_biped_sweep.cpp, which stops each run at its 20th
+// touch-down with stop_steps = 20: "walks" = 20 steps without falling):
+//   theta_s \ t_s   1.0                   1.5                     2.0
+//   0.20            fails at 0.025 s      fails at 0.025 s        fails at 0.025 s
+//   0.25            walks: 96 steps       0 steps (stalls)        0 steps (stalls)
+//   0.30            walks: 71 steps       walks: 67 steps         walks: 57 steps
+//   0.35            walks: 65 steps       walks: 55 steps         walks: 49 steps
+// "fails": the re-initialization at the controllers' first event finds no consistent point
+// (theta_s 0.2 is far from the fixed start aperture theta0 = 0.3); "stalls": no touch-down in
+// 40 s. Periods (s) of the walkers: 0.41 / 0.56 / 0.59 / 0.69 / 0.61 / 0.73 / 0.80 in the order
+// of the table; theta_td means 0.234 (0.25), 0.312 / 0.296 / 0.280 (0.3), 0.366 / 0.358 / 0.349
+// (0.35). The earlier solver failures ("IDAGetDky failed") of 0.25 x 1.0, 0.3 x 1.0 and 0.35
+// are gone with the engine's fix.
+// stop_steps (default 0, off): terminate the run at that many touch-downs (the sweep test and
+// bench/biped_bench.cpp use 20; the trajectory up to then is the untruncated run's).
+// Bench (bench/biped_bench.cpp, bench/README.md "Flywheel biped"): 20 steps = 12.14 s simulated
+// in 2.00 s wall (0.165 s per simulated second; 1.10 s, 0.091, with --interpolate-outputs).
+//
+// Flywheel momentum (open, beyond the thesis, §4.5.1). About the fixed origin the whole
+// robot's angular momentum changes only by gravity's moment -g sum m_i x_i and the floor's
+// x_f fn (test FlywheelSpeedChangeEqualsTheExternalMomentImpulse checks this balance). Over a
+// step the legs' momentum returns to its value, so with a point foot
+//   I_fw (w_fly(next touch-down) - w_fly(touch-down)) = -M g * integral (x_com - x_foot) dt:
+// the flywheel can only be unloaded by the gait placing the centre of mass behind the stance
+// foot as long as ahead of it. Measured in the default gait's limit cycle: -0.272 N.m.s per
+// step (= -27.2 rad/s), the centre of mass on average 9.1 mm ahead of the foot; by parts
+// (mean lead over the foot): flywheel/hip 5.3 mm, stance thigh 4.1, stance shin 1.4, swing
+// thigh 26.2, swing shin 8.8 mm: the swing leg reaches theta_s within ~60 % of the step
+// (7/(c t_s) = 9.3 rad/s) and waits ahead, while gamma itself is nearly symmetric (mean
+// 0.007 rad). Tried and NOT bounding the speed (growth per step over 20 s, default -27):
+//  - k_fw (torque k_fw w_fly in the stance law): cancelled by the stance loop (the drift is
+//    fixed by the motion, not the torque); k_w_gamma (set-point shift by w_fly) and margin:
+//    margin -0.005 / 0 / 0.0025 / 0.01 / 0.02 rad gave -40 / -33 / -30 / -23 / -27, no zero;
+//  - c 0.4 / 0.6 / 0.7: -34 / -104 / -177; t_s 1.2 / 2.0: -28 / -31; A 14 / 22: -35 / -59;
+//    knee_offset 0 / 0.06: -35 / -39;
+//  - (prototypes, removed) holding the swing aperture back by a sin bump of amplitude
+//    proportional to w_fly at touch-down over the first 0.2-0.3 s: the drift fell from -27 to
+//    -6 per step as the amplitude grew to 0.075 rad, but the swing foot then landed earlier
+//    (steps shortening, gamma at touch-down 0.128 -> 0.095 rad) and the gait broke into
+//    short/long step pairs with -300 rad/s in each long step; the same bump on the stance
+//    set-point: -33 to -42; linear time ramps of both set-points from the touch-down pose
+//    (0.6 s): +100 rad/s per step in the first four steps (the centre of mass 25-29 mm
+//    behind the foot), then early touch-downs with a folded swing knee and long steps.
+// So a sign change exists between the thesis's law and a ramped one, but a gait that keeps
+// the touch-downs regular across it (swing knee and touch-down rule adapted to the slower
+// swing) is still to be designed.
 
 #include <algorithm>
 #include <cmath>
@@ -144,6 +177,7 @@ class FlywheelBiped : public Component {
     const Expression tdThetaFrac = parameter("td_theta_frac", 0.8, {.unit = "1", .description = "a touch-down swaps the roles only once theta > td_theta_frac theta_s"});
     const Expression kneePhase = parameter("knee_phase", 1.0, {.unit = "1", .description = "knee profile argument: 0 gamma + theta_s/2 (thesis), 1 (theta + theta_s)/2"});
     const Expression kneeS0 = parameter("knee_s0", 0.05, {.unit = "1", .description = "offset of the knee profile's argument (bend from the first instant)"});
+    const Expression stopSteps = parameter("stop_steps", 0.0, {.unit = "1", .description = "end the run (terminate) at this many touch-downs; 0: never", .min = 0.0});
     const Expression g = parameter("g", standardGravity, {.unit = "m/s2", .description = "gravity used by the controllers"});
 
     const double l = kThigh + kShin;
@@ -252,6 +286,7 @@ class FlywheelBiped : public Component {
          {assign(stance, 1.0 - pre(stance)), assign(steps, pre(steps) + 1.0), assign(tTd, time()),
           assign(thetaTd, abs(legs_[0].psi - legs_[1].psi)), assign(wTd, fly.w)},
          "touch-down: swap stance and swing");
+    when(stopSteps > 0.5 && steps > stopSteps - 0.5, {terminate("stop_steps touch-downs reached")}, "stop after stop_steps touch-downs");
     when(fly.y < 0.5 * l || legs_[0].knee->frame_a.y < 0.0 || legs_[1].knee->frame_a.y < 0.0,
          {assign(fell, 1.0), terminate("fell")}, "fall");
   }

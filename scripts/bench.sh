@@ -13,7 +13,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DACAUSIM_BUILD_BENCH=ON >/dev/null
-cmake --build "$build" -j2 --target acausim_engine_bench acausim_hybrid_bench acausim_sweep_bench acausim_chain_cvode_bench
+cmake --build "$build" -j2 --target acausim_engine_bench acausim_hybrid_bench acausim_sweep_bench acausim_chain_cvode_bench acausim_biped_bench
 
 exe="$build/bench/acausim_engine_bench"
 if [[ ! -x "$exe" ]]; then
@@ -59,5 +59,13 @@ echo "bench.sh: running the hybrid and sweep benchmarks"
   echo '```'
   "$build/bench/acausim_sweep_bench"
   echo '```'
+  echo
+  echo "## Flywheel biped (issue 6)"
+  echo
+  echo "\`build/bench/acausim_biped_bench\` (bench/biped_bench.cpp): wall time to simulate 20 steps of"
+  echo "\`flywheel_biped\` (defaults, rtol 1e-8, the run ends at the 20th touch-down), best of three,"
+  echo "and its ratio to the simulated time."
+  echo
+  "$build/bench/acausim_biped_bench"
 } >> "$root/bench/README.md"
 echo "bench.sh: wrote $root/bench/README.md"

@@ -122,10 +122,54 @@ TEST(FlywheelBiped, FlywheelSpeedGrowsEveryStepWithThePlainController) {
   EXPECT_GT(r.summary.figures.at("flywheel_speed_max"), 500.0);
 }
 
+TEST(FlywheelBiped, FlywheelSpeedChangeEqualsTheExternalMomentImpulse) {
+  // The analysis behind the open bounded-flywheel item (model header): about the fixed
+  // origin the robot's angular momentum H = sum m (x vy - y vx) + I_fw w_fly changes only by
+  // gravity's moment -g sum m x and the floor's x_f fn - y_f ft. Over whole steps the legs'
+  // part returns (nearly) to its value, so the flywheel takes the gravity-contact impulse:
+  // the speed can only be bounded by moving the centre of mass relative to the stance foot.
+  const BipedRun r = runBiped(4.0, 0.001);
+  ASSERT_FALSE(r.summary.report.terminated) << r.summary.report.terminationReason;
+  const ResultTable& t = r.table;
+  const auto& times = t.times();
+  const char* masses[] = {"flywheel", "thighL", "shinL", "thighR", "shinR"};
+  auto momentum = [&](std::size_t i) {
+    double h = 0.01 * at(t, i, "w_fly");  // Table 4.1: I_fw = 0.01 kg.m2, every part 1 kg
+    for (const char* m : masses) {
+      const std::string n(m);
+      h += at(t, i, n + ".x") * at(t, i, n + ".vy") - at(t, i, n + ".y") * at(t, i, n + ".vx");
+    }
+    return h;
+  };
+  auto moment = [&](std::size_t i) {
+    double q = 0.0;
+    for (const char* m : masses) q -= 9.81 * at(t, i, std::string(m) + ".x");
+    for (const char* side : {"L", "R"}) {
+      const std::string f = std::string("foot") + side;
+      q += at(t, i, f + ".frame_a.x") * at(t, i, f + ".fn") - at(t, i, f + ".frame_a.y") * at(t, i, f + ".ft");
+    }
+    return q;
+  };
+  double impulse = 0.0, scale = 0.0;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    const double dt = times[i] - times[i - 1];
+    if (dt <= 0) continue;  // event rows
+    impulse += 0.5 * (moment(i) + moment(i - 1)) * dt;
+    scale += 0.5 * (std::abs(moment(i)) + std::abs(moment(i - 1))) * dt;
+  }
+  const double change = momentum(times.size() - 1) - momentum(0);
+  EXPECT_GT(scale, 1.0);  // moments of several N.m over seconds
+  // Trapezoidal quadrature over contact transients of ~10 ms: 2e-4 of the integrated
+  // |moment| (18 N.m.s) at 2 ms output steps, so 1e-3 of it at 1 ms (0.018 N.m.s) is safe
+  // and still ten times finer than the flywheel's own 0.01 * 15 N.m.s at t = 4 s.
+  EXPECT_NEAR(change, impulse, 1e-3 * scale) << "dH " << change << " impulse " << impulse << " scale " << scale;
+}
+
 TEST(FlywheelBiped, BoundedFlywheelOptionKeepsTheSpeedBounded) {
-  GTEST_SKIP() << "not met yet: neither option bounds the flywheel speed. A torque k_fw * w_fly added to the "
-                  "stance hip law (k_fw = 1e-4 .. 1e-2) is cancelled by the stance loop and the speed still grows by "
-                  "tens of rad/s per step (and the gait stalls after 5-33 steps); a set-point shift k_w_gamma * w_fly "
-                  "(+-3e-5, +-1e-4 rad.s/rad) lets the speed grow to 1800-2500 rad/s and the gait stall after 12-23 steps. The growth rises with the stance margin (-27 rad/s per step at "
-                  "0.005 rad, about -90 at 0.04) and a margin near 0 gives no touch-down.";
+  GTEST_SKIP() << "open (see the model's header): the flywheel's drift per step is -(M g / I_fw) times the "
+                  "time integral of the centre of mass's lead over the stance foot (9.1 mm on average in the "
+                  "default gait, mostly the swing leg swung forward early). The options tried (k_fw torque, "
+                  "k_w_gamma set-point shift, a time bump holding the stance set-point or the swing aperture "
+                  "back, linear set-point ramps) either change the lead too little or make the touch-downs "
+                  "irregular (short/long step alternation) and the drift larger.";
 }
