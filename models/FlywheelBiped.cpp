@@ -16,7 +16,7 @@
 //   alpha = knee flexion (KneeJoint), 0 straight, positive folded.
 // Control laws (torques on the thigh CCW, on the shin in the flexing direction; reactions on
 // the flywheel resp. the thigh). M: all masses, r_i their positions, f: stance foot, h: hip:
-//   swing hip   (4.7):  u_sw  = -kp (theta - theta_s) - kd theta' + g sum_leg m_i (x_i - x_h)
+//   swing hip   (4.7):  u_sw  = -kp (theta - theta_s (1 - 2 fw_swing h)) - kd theta' + g sum_leg m_i (x_i - x_h)
 //                       kp = I_leg (7/(c t_s))^2, kd = 2 sqrt(kp I_leg)              (4.11-4.13)
 //                       I_leg = sum_leg m_i |r_i - r_h|^2, recomputed continuously
 //   swing knee:         u_ksw = -k_kp (alpha - f(s) + knee_offset) - k_kd alpha'
@@ -33,7 +33,9 @@
 //                       kpo = I_rob (7/t_s)^2, kdo = 2 sqrt(kpo I_rob)               (4.18-4.19)
 //                       I_rob = sum_all m_i |r_i - r_f|^2 (the flywheel's own 0.01 kg.m2
 //                       spins in its bearing and is not part of the pendulum's inertia)
-//                       gamma* = theta_s/2 + margin + k_w_gamma w_fly
+//                       gamma* = theta_s/2 + margin + k_w_gamma w_fly - h theta_s
+//   h = fw_beta (1 - smoothStep(t - t_td, fw_ramp_time)): the bounded-flywheel hold-back
+//   (below; 0 by default, which is the thesis's controller)
 // Derivation of the stance law: the whole robot's angular momentum about the stance foot
 // changes only by gravity's moment (a point foot takes no moment). Taking the flywheel's spin
 // I_fw w_fly out, the rest changes by gravity plus the sum of BOTH hip torques, so
@@ -60,7 +62,8 @@
 // State machine: the discrete `stance` (0: left foot stance, 1: right) swaps when the swing
 // foot goes below the floor ahead of the hip with theta > td_theta_frac theta_s (a scuff of
 // the swing foot earlier in the swing does not swap the roles), at least t_min_frac * t_s
-// after the last swap. It records steps, t_td, theta_td = |theta| and w_fly_td at each swap.
+// after the last swap. It records steps, t_td, theta_td = |theta| and w_fly_td at each swap
+// (and the bounded-flywheel option's fw_w_sum and fw_beta, see below).
 // Initial pose: knees flexed 1e-3 rad (off the lock's switch alpha < 0), thighs at
 // +-theta0/2 (theta0 = 0.3 rad, fixed, independent of theta_s), left foot ahead (stance), both
 // feet 0.1 mm above the floor, at rest. The controllers ramp in over ramp_time = 0.02 s.
@@ -77,7 +80,7 @@
 // thesis's t_s sets the stance loop's time constant, not the step time. The thesis's 1.09 s
 // points to the same mechanism with a softer approach (its margin, floor and lock unknown).
 // Flywheel: its speed grows by -27.0 rad/s per step (to -1733 rad/s at 40 s): nothing in the
-// controller manages its momentum (§4.5.1).
+// controller manages its momentum (§4.5.1); the option bounded_flywheel (below) bounds it.
 // Sweep theta_s x t_s (40 s runs, regenerated with `acausim sweep` of the 12 cells, --jobs 2;
 // asserted by tests/models/test_flywheel_biped_sweep.cpp, which stops each run at its 20th
 // touch-down with stop_steps = 20: "walks" = 20 steps without falling):
@@ -97,7 +100,7 @@
 // Bench (bench/biped_bench.cpp, bench/README.md "Flywheel biped"): 20 steps = 12.14 s simulated
 // in 2.00 s wall (0.165 s per simulated second; 1.10 s, 0.091, with --interpolate-outputs).
 //
-// Flywheel momentum (open, beyond the thesis, §4.5.1). About the fixed origin the whole
+// Flywheel momentum (beyond the thesis, §4.5.1). About the fixed origin the whole
 // robot's angular momentum changes only by gravity's moment -g sum m_i x_i and the floor's
 // x_f fn (test FlywheelSpeedChangeEqualsTheExternalMomentImpulse checks this balance). Over a
 // step the legs' momentum returns to its value, so with a point foot
@@ -122,9 +125,56 @@
 //    set-point: -33 to -42; linear time ramps of both set-points from the touch-down pose
 //    (0.6 s): +100 rad/s per step in the first four steps (the centre of mass 25-29 mm
 //    behind the foot), then early touch-downs with a folded swing knee and long steps.
-// So a sign change exists between the thesis's law and a ramped one, but a gait that keeps
-// the touch-downs regular across it (swing knee and touch-down rule adapted to the slower
-// swing) is still to be designed.
+//  - (option fw_grav0, removed) leaving a fraction of gravity's moment uncompensated in the
+//    stance law: 0.1 / 0.2 / 0.4 gave -21.6 / -20.8 / -20.8 (the last two irregular), -0.1
+//    gave -37; (option fw_mirror0, removed) blending the swing set-point towards the mirror
+//    theta* = 2 gamma: 0.25 gave -54 (irregular), 0.5 and more no step.
+//  - holding back the stance set-point alone, as in the option below with fw_swing = 0:
+//    beta 0.05 / 0.1 / 0.2 / 0.3 / 0.6 / 1 gave -33 / -37 / -46 / -54 / -74 / -83 (regular
+//    gaits, longer periods): the robot then creeps at the end of the step with the centre
+//    of mass far ahead of the foot, waiting for the swing foot.
+//
+// Bounded flywheel (option bounded_flywheel = 1, beyond the thesis; §4.5.1 warns that the
+// controller's action disappears once the flywheel saturates). Both set-points are held back
+// after each touch-down and returned to the thesis's over fw_ramp_time = 0.6 s by a C1 smooth
+// step: the stance set-point by h theta_s, the swing aperture's by 2 h theta_s (fw_swing = 1),
+// h = beta at the touch-down, so with beta = 1 both start at the touch-down pose
+// (gamma* = -theta_s/2 + margin, theta* = -theta_s). Holding both back together slows the
+// whole step evenly (swing leg no longer waiting ahead, stance no longer creeping at the end),
+// which moves the centre of mass's mean lead over the foot, and so the drift, monotonically:
+// open loop (10 s runs, growth over their last touch-downs, rad/s per step):
+//   beta    0      0.3         0.4     0.5     0.55    0.6     0.7
+//   drift  -27.3  -52 (irreg.) -22.1   -2.8    +8.1    +19.8   +45.8
+//   period  0.594  irregular   0.817   0.882   0.908   0.931   0.972 s (regular, std < 1 ms)
+// A slow outer loop closes it at each touch-down, on the discrete fw_beta (piecewise constant
+// between events, so the equations stay smooth):
+//   beta = fw_beta0 + clamp(-fw_k_p w_fly(t_td) - fw_k_i sum_td w_fly, +-fw_beta_range)
+// with fw_beta0 = 0.5 (the measured zero crossing, as feed-forward), fw_k_p = 0.0015 s/rad,
+// fw_k_i = 0, fw_beta_range = 0.25. The drift's sensitivity near beta = 0.52 is about
+// S = 220-290 rad/s per step per unit beta (open-loop slopes; the closed loop's convergence
+// factor 0.56 per step gives S k_p = 0.44, S = 290), so the loop gain S k_p < 1 converges
+// monotonically without the short/long step alternation of the earlier attempts, and the
+// speed settles at w* = drift(fw_beta0) / (S k_p) = -17.4 rad/s (beta = 0.526). In that limit
+// cycle the centre of mass's mean lead is -0.5 mm (plain: +9.1 mm), its zero crossing at 49 %
+// of the step. Both gaits, `acausim run flywheel_biped --t-end 40 [--param bounded_flywheel=1]`
+// (asserted by tests BoundedFlywheelOptionKeepsTheSpeedBounded and the plain ones):
+//                               plain (default)        bounded_flywheel = 1
+//   steps, fell                 67, false              45, false
+//   theta_td mean +- std        0.2959 +- 0.0020 rad   0.2953 +- 0.0043 rad (0.2965 settled)
+//   period mean +- std          0.594 +- 0.007 s       0.880 +- 0.041 s (0.896 +- 3e-8 settled)
+//   distance, mean speed        12.55 m, 0.31 m/s      8.42 m, 0.21 m/s
+//   flywheel_speed_max          1733 rad/s             294 rad/s (first steps' transient)
+//   w_fly at last touch-down    -1733 rad/s            -17.4 rad/s
+//   growth per step, last 10    -27.4 rad/s            -6e-6 rad/s
+// ("settled": the last 10 steps; the std over all steps includes the first ~12, in which the
+// loop brings the speed from +139 rad/s at the first touch-down to its fixed point.) The
+// step is 50 % longer (the hold-back slows it) and the swing knee folds further (alpha up to
+// 0.89 rad, 0.68 plain, in the settled gaits). Also with theta_s = 0.35: 42 steps, theta_td 0.3513 +- 0.0012 rad,
+// period 0.948 s, speed at the end -2.4 rad/s, max 291 rad/s. With the integral term
+// fw_k_i = 0.0003 s/rad the speed goes to 0 (0.02 rad/s at 40 s), but the sum winds up over
+// the first steps' transient, beta sits at its lower limit 0.25 for five steps and one of
+// them drops the speed by 285 rad/s (theta_td std 0.009, period std 0.097 s): the default is
+// the proportional loop, whose offset of -17 rad/s is the price of not winding up.
 
 #include <algorithm>
 #include <cmath>
@@ -179,6 +229,16 @@ class FlywheelBiped : public Component {
     const Expression kneeS0 = parameter("knee_s0", 0.05, {.unit = "1", .description = "offset of the knee profile's argument (bend from the first instant)"});
     const Expression stopSteps = parameter("stop_steps", 0.0, {.unit = "1", .description = "end the run (terminate) at this many touch-downs; 0: never", .min = 0.0});
     const Expression g = parameter("g", standardGravity, {.unit = "m/s2", .description = "gravity used by the controllers"});
+    // Bounded-flywheel option (beyond the thesis, §4.5.1; see the header). bounded_flywheel = 0
+    // (default) is the thesis's controller; 1 switches on the tuned values below, each of
+    // which may still be overridden.
+    const Expression fwOn = parameter("bounded_flywheel", 0.0, {.unit = "1", .description = "1: hold the set-points back after touch-down by a fraction set from the flywheel speed (bounds it); 0: thesis controller", .min = 0.0, .max = 1.0});
+    const Expression fwBeta0 = parameter("fw_beta0", 0.5 * fwOn, {.unit = "1", .description = "bounded flywheel: hold-back fraction at zero flywheel speed (feed-forward)"});
+    const Expression fwKp = parameter("fw_k_p", 0.0015 * fwOn, {.unit = "s/rad", .description = "bounded flywheel: hold-back fraction per rad/s of flywheel speed at touch-down"});
+    const Expression fwKi = parameter("fw_k_i", 0.0 * fwOn, {.unit = "s/rad", .description = "bounded flywheel: hold-back fraction per rad/s of the sum of the touch-down flywheel speeds"});
+    const Expression fwRange = parameter("fw_beta_range", 0.25, {.unit = "1", .description = "bounded flywheel: the loop moves the hold-back fraction at most this far from fw_beta0", .min = 0.0});
+    const Expression fwRamp = parameter("fw_ramp_time", 0.6, {.unit = "s", .description = "bounded flywheel: the held-back set-points return to the thesis's over this time after touch-down (C1 smooth step)", .min = 1e-3});
+    const Expression fwSwing = parameter("fw_swing", fwOn, {.unit = "1", .description = "bounded flywheel: the swing set-point's hold-back, as a fraction of the stance set-point's"});
 
     const double l = kThigh + kShin;
     // Feet 0.1 mm above the floor at the start: a start inside the floor would put the
@@ -196,6 +256,9 @@ class FlywheelBiped : public Component {
     const Expression thetaTd = discrete("theta_td", 0.0, "rad", "|theta| at the last touch-down");
     const Expression wTd = discrete("w_fly_td", 0.0, "rad/s", "flywheel speed at the last touch-down");
     const Expression fell = discrete("fell", 0.0, "1", "1 once the robot has fallen");
+    const Expression fwBeta = discrete("fw_beta", fwBeta0, "1", "bounded flywheel: hold-back fraction, set at each touch-down");
+    const Expression fwWSum = discrete("fw_w_sum", 0.0, "rad/s", "bounded flywheel: sum of the flywheel speeds at the touch-downs");
+    const Expression hold = fwBeta * (1.0 - smoothStep(time() - tTd, fwRamp));
     const Expression sL = 1.0 - stance, sR = stance;  // 1 while that leg is the stance leg
 
     // ---- per-role laws, for (stance, swing) = (L, R) and (R, L) ----
@@ -216,7 +279,7 @@ class FlywheelBiped : public Component {
       const Expression omegaSw = 7.0 / (c * tS);
       const Expression kp = iLeg * omegaSw * omegaSw, kd = 2.0 * iLeg * omegaSw;
       const Expression gSw = g * kMass * ((sw.thighMass->x - fly.x) + (sw.shinMass->x - fly.x));
-      r.uSw = -kp * (r.theta - thetaS) - kd * r.thetaDot + gSw;
+      r.uSw = -kp * (r.theta - thetaS * (1.0 - 2.0 * fwSwing * hold)) - kd * r.thetaDot + gSw;
       // swing knee
       const Expression s = (1.0 - kneePhase) * (r.gamma + 0.5 * thetaS) / thetaS + kneePhase * (r.theta + thetaS) / (2.0 * thetaS) + kneeS0;
       const Expression fs = A * s * exp(-bK * s);
@@ -234,7 +297,7 @@ class FlywheelBiped : public Component {
       // subtracts only its gravity part gSw (the swing leg's weight is then carried as if at
       // the hip), tau_f_comp = 1 the whole swing torque as printed.
       const Expression swingComp = tauFComp * r.uSw + (1.0 - tauFComp) * gSw;
-      r.uSt = kpo * (r.gamma - (0.5 * thetaS + margin + kWGamma * fly.w)) + kdo * r.gammaDot + gRob - swingComp + kFw * fly.w;
+      r.uSt = kpo * (r.gamma - (0.5 * thetaS + margin + kWGamma * fly.w - hold * thetaS)) + kdo * r.gammaDot + gRob - swingComp + kFw * fly.w;
       r.ySw = sw.foot->frame_a.y;
       r.xSwAhead = sw.foot->frame_a.x - fly.x;
       return r;
@@ -284,7 +347,8 @@ class FlywheelBiped : public Component {
     const Expression thetaNow = mix(lw.theta, rw.theta);
     when(ySw < 0.0 && ahead > 0.0 && thetaNow > tdThetaFrac * thetaS && time() - tTd > tMin * tS,
          {assign(stance, 1.0 - pre(stance)), assign(steps, pre(steps) + 1.0), assign(tTd, time()),
-          assign(thetaTd, abs(legs_[0].psi - legs_[1].psi)), assign(wTd, fly.w)},
+          assign(thetaTd, abs(legs_[0].psi - legs_[1].psi)), assign(wTd, fly.w), assign(fwWSum, pre(fwWSum) + fly.w),
+          assign(fwBeta, fwBeta0 + max(-fwRange, min(fwRange, -fwKp * fly.w - fwKi * (pre(fwWSum) + fly.w))))},
          "touch-down: swap stance and swing");
     when(stopSteps > 0.5 && steps > stopSteps - 0.5, {terminate("stop_steps touch-downs reached")}, "stop after stop_steps touch-downs");
     when(fly.y < 0.5 * l || legs_[0].knee->frame_a.y < 0.0 || legs_[1].knee->frame_a.y < 0.0,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "models/Registry.h"
 
@@ -165,11 +166,62 @@ TEST(FlywheelBiped, FlywheelSpeedChangeEqualsTheExternalMomentImpulse) {
   EXPECT_NEAR(change, impulse, 1e-3 * scale) << "dH " << change << " impulse " << impulse << " scale " << scale;
 }
 
+namespace {
+
+// Flywheel speed and time at each touch-down, from the rows where `steps` changes.
+struct TouchDowns {
+  std::vector<double> t, w, beta;
+};
+TouchDowns touchDowns(const ResultTable& table) {
+  TouchDowns td;
+  for (std::size_t i = 1; i < table.rows().size(); ++i)
+    if (at(table, i, "steps") != at(table, i - 1, "steps")) {
+      td.t.push_back(at(table, i, "t_td"));
+      td.w.push_back(at(table, i, "w_fly_td"));
+      td.beta.push_back(at(table, i, "fw_beta"));
+    }
+  return td;
+}
+
+}  // namespace
+
+TEST(FlywheelBiped, BoundedFlywheelOptionIsOffByDefault) {
+  // The thesis's controller stays the default: the hold-back fraction is 0 at every touch-down.
+  const TouchDowns td = touchDowns(walk().table);
+  ASSERT_GE(td.beta.size(), 20u);
+  for (double b : td.beta) EXPECT_EQ(b, 0.0);
+}
+
 TEST(FlywheelBiped, BoundedFlywheelOptionKeepsTheSpeedBounded) {
-  GTEST_SKIP() << "open (see the model's header): the flywheel's drift per step is -(M g / I_fw) times the "
-                  "time integral of the centre of mass's lead over the stance foot (9.1 mm on average in the "
-                  "default gait, mostly the swing leg swung forward early). The options tried (k_fw torque, "
-                  "k_w_gamma set-point shift, a time bump holding the stance set-point or the swing aperture "
-                  "back, linear set-point ramps) either change the lead too little or make the touch-downs "
-                  "irregular (short/long step alternation) and the drift larger.";
+  // bounded_flywheel = 1 (model header, "Bounded flywheel"): both set-points are held back
+  // after each touch-down by a fraction beta = 0.5 - 0.0015 s/rad * w_fly(touch-down), so
+  // the centre of mass's mean lead over the stance foot, and with it the drift, is steered
+  // to a fixed point. Measured (40 s): 45 steps, theta_td 0.2953 +- 0.0043 rad, the speed
+  // settling at -17.38 rad/s with beta = 0.526, |w_fly| at most 294 rad/s (the first steps);
+  // the plain controller: 67 steps, -27.4 rad/s per step, 1733 rad/s.
+  const BipedRun r = runBiped(40.0, 0.01, {{"bounded_flywheel", 1.0}});
+  ASSERT_FALSE(r.summary.report.terminated) << r.summary.report.terminationReason;
+  const auto& f = r.summary.figures;
+  EXPECT_GE(f.at("steps"), 20.0);
+  EXPECT_EQ(r.summary.flags.at("fell"), "false");
+  // the acceptance for the plain gait, kept: theta at touch-down within 5 % of theta_s
+  EXPECT_NEAR(f.at("theta_td_mean"), 0.3, 0.05 * 0.3);
+  // The plain gait's test asserts more than 500 rad/s; 294 measured here (the first steps'
+  // transient from the feed-forward 0.5), so 500 separates the two with margin.
+  EXPECT_LT(f.at("flywheel_speed_max"), 500.0);
+  const TouchDowns td = touchDowns(r.table);
+  ASSERT_GE(td.w.size(), 21u);
+  const std::size_t n = td.w.size();
+  // Growth over the last 10 steps: -6e-6 rad/s per step measured (the loop's fixed point is
+  // reached, convergence factor ~0.56 per step); 0.5 rad/s per step is 2 % of the plain 27.
+  EXPECT_NEAR((td.w[n - 1] - td.w[n - 11]) / 10.0, 0.0, 0.5);
+  // the speed's fixed point: drift(beta0) / (sensitivity * k_p) = -17.4 rad/s measured; 50
+  // leaves room for a changed sensitivity while staying well bounded
+  EXPECT_LT(std::abs(td.w[n - 1]), 50.0);
+  // The loop acts inside its authority (beta in 0.5 +- 0.25), not pinned at a limit.
+  EXPECT_GT(td.beta[n - 1], 0.3);
+  EXPECT_LT(td.beta[n - 1], 0.7);
+  // A regular gait, no short/long step pairs: the last 10 periods (0.896 s measured) agree
+  // to 1e-7 s measured; 0.01 s (about 1 %) is the bound.
+  for (std::size_t i = n - 10; i < n; ++i) EXPECT_NEAR(td.t[i] - td.t[i - 1], td.t[n - 1] - td.t[n - 2], 0.01) << "touch-down " << i;
 }
