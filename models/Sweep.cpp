@@ -609,7 +609,21 @@ SimulationOptions runOptions(const SweepSpec& spec, const ModelDefinition& defin
 std::optional<SweepRecord> readSweepRecord(const std::string& path) {
   try {
     if (!fs::exists(path)) return std::nullopt;
-    const Json j = Json::parse(readText(path));
+    return parseSweepRecord(readText(path));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string sweepRecordText(const SweepRecord& record, const std::vector<std::string>& axes) {
+  return recordJson(record, axes).dump(1) + "\n";
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) { writeAtomically(path, text); }
+
+std::optional<SweepRecord> parseSweepRecord(const std::string& text) {
+  try {
+    const Json j = Json::parse(text);
     SweepRecord r;
     r.id = j.at("run").get<std::string>();
     r.index = j.at("index").get<std::size_t>();
@@ -722,7 +736,7 @@ SweepRecord executeSweepRun(const SweepSpec& spec, const ModelDefinition& defini
     fs::remove(seriesTmp, ignored);
   }
   record.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writeAtomically(dir / "done" / (record.id + ".json"), recordJson(record, spec.axes).dump(1) + "\n");
+  writeAtomically(dir / "done" / (record.id + ".json"), sweepRecordText(record, spec.axes));
   return record;
 }
 
@@ -813,9 +827,7 @@ void removeStaleTemporaries(const fs::path& dir, const std::set<std::string>& id
 
 }  // namespace
 
-SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache, const SweepSettings& settings,
-                      std::ostream& err) {
-  const auto start = std::chrono::steady_clock::now();
+SweepPlan planSweep(const SweepSpec& spec, const SweepSettings& settings) {
   const fs::path dir(settings.outDir);
   fs::create_directories(dir / "runs");
   fs::create_directories(dir / "done");
@@ -833,29 +845,62 @@ SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, 
     writeAtomically(specPath, Json::parse(spec.canonical).dump(2) + "\n");
   }
 
-  std::vector<std::size_t> mine, pending;
+  SweepPlan plan;
   std::set<std::string> ids;
   for (std::size_t i = 0; i < spec.runs.size(); ++i)
     if (static_cast<int>(i % static_cast<std::size_t>(settings.shardCount)) == settings.shardIndex) {
-      mine.push_back(i);
+      plan.mine.push_back(i);
       ids.insert(sweepRunId(i, spec.runs.size()));
     }
-  SweepOutcome outcome;
-  outcome.runs = mine.size();
   removeStaleTemporaries(dir, ids);
-  for (std::size_t i : mine) {
+  for (std::size_t i : plan.mine) {
     const fs::path recordPath = dir / "done" / (sweepRunId(i, spec.runs.size()) + ".json");
     if (!fs::exists(recordPath)) {
-      pending.push_back(i);
+      plan.pending.push_back(i);
       continue;
     }
     if (!settings.resume)
       throw SweepSpecError({"--out " + settings.outDir + ": the directory already holds results of this sweep; "
                                                           "pass --resume to complete it, or use another directory"});
     const auto record = readSweepRecord(recordPath.string());
-    if (record && recordMatches(*record, spec, i)) ++outcome.skipped;
-    else pending.push_back(i);
+    if (record && recordMatches(*record, spec, i)) ++plan.skipped;
+    else plan.pending.push_back(i);
   }
+  return plan;
+}
+
+void showSweepProgress(std::ostream& err, std::size_t complete, std::size_t total, std::size_t failed, double elapsedSeconds,
+                       double remainingSeconds, bool done) {
+  const std::string eta = done ? formatSeconds(0) : remainingSeconds < 0 ? std::string("-") : formatSeconds(remainingSeconds);
+  err << "\r  sweep: " << complete << "/" << total << " runs, " << failed << " failed, " << formatSeconds(elapsedSeconds)
+      << " elapsed, ETA " << eta << "    " << (done ? "\n" : "") << std::flush;
+}
+
+SweepOutcome writeSweepSummary(const SweepSpec& spec, const std::string& outDir, const SweepPlan& plan,
+                               const std::map<std::size_t, SweepRecord>& collected) {
+  const fs::path dir(outDir);
+  SweepOutcome outcome;
+  outcome.runs = plan.mine.size();
+  outcome.skipped = plan.skipped;
+  std::vector<SweepRecord> records;
+  for (std::size_t i : plan.mine) {
+    const auto given = collected.find(i);
+    auto r = given != collected.end() ? std::optional<SweepRecord>(given->second)
+                                      : readSweepRecord((dir / "done" / (sweepRunId(i, spec.runs.size()) + ".json")).string());
+    if (!r || !recordMatches(*r, spec, i)) throw std::runtime_error("run " + sweepRunId(i, spec.runs.size()) + " has no valid record");
+    if (r->status == "failed") ++outcome.failed;
+    if (r->status == "terminated") ++outcome.terminated;
+    records.push_back(std::move(*r));
+  }
+  writeAtomically(dir / "summary.csv", summaryCsv(spec.axes, records));
+  return outcome;
+}
+
+SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache, const SweepSettings& settings,
+                      std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  const SweepPlan plan = planSweep(spec, settings);
+  const std::vector<std::size_t>& pending = plan.pending;
 
   // The pool: each worker takes the next pending run; the calling thread shows progress.
   std::size_t jobs = settings.jobs > 0 ? static_cast<std::size_t>(settings.jobs) : std::max(1u, std::thread::hardware_concurrency());
@@ -894,11 +939,9 @@ SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, 
       if (settings.progress && (finished != shown || done)) {
         shown = finished;
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const std::size_t complete = outcome.skipped + finished;
-        std::string eta = "-";
-        if (finished > 0 && !done) eta = formatSeconds(elapsed / static_cast<double>(finished) * static_cast<double>(pending.size() - finished));
-        err << "\r  sweep: " << complete << "/" << outcome.runs << " runs, " << failed << " failed, " << formatSeconds(elapsed)
-            << " elapsed, ETA " << (done ? formatSeconds(0) : eta) << "    " << (done ? "\n" : "") << std::flush;
+        const double remaining =
+            finished > 0 ? elapsed / static_cast<double>(finished) * static_cast<double>(pending.size() - finished) : -1.0;
+        showSweepProgress(err, plan.skipped + finished, plan.mine.size(), failed, elapsed, remaining, done);
       }
       if (done) break;
       changed.wait_for(lock, std::chrono::milliseconds(500));
@@ -906,18 +949,10 @@ SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, 
   }
   for (auto& t : threads) t.join();
   if (!fatal.empty()) throw std::runtime_error(fatal);
-  outcome.executed = finished;
 
   // summary.csv from the records on disk: the single source of truth, resumed runs included.
-  std::vector<SweepRecord> records;
-  for (std::size_t i : mine) {
-    auto r = readSweepRecord((dir / "done" / (sweepRunId(i, spec.runs.size()) + ".json")).string());
-    if (!r || !recordMatches(*r, spec, i)) throw std::runtime_error("run " + sweepRunId(i, spec.runs.size()) + " has no valid record");
-    if (r->status == "failed") ++outcome.failed;
-    if (r->status == "terminated") ++outcome.terminated;
-    records.push_back(std::move(*r));
-  }
-  writeAtomically(dir / "summary.csv", summaryCsv(spec.axes, records));
+  SweepOutcome outcome = writeSweepSummary(spec, settings.outDir, plan, {});
+  outcome.executed = finished;
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return outcome;
 }

@@ -2,6 +2,7 @@
 // Parameter sweeps: many runs of one model, on a thread pool, with one table back.
 //
 //   acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume] [--progress]
+//   mpirun -n R acausim sweep SPEC.json --out DIR --mpi [--shard K/N] [--resume] [--progress]
 //   acausim sweep-merge DIR... --out DIR
 //
 // The spec (JSON):
@@ -56,6 +57,18 @@
 // checks that the directories hold the same spec, takes each run's record and files once,
 // and writes DIR/summary.csv; runs no shard completed are listed with status "missing" and
 // counted as failures in its exit status.
+//
+// Across the ranks of one MPI job instead (built when CMake finds MPI; models/SweepMpi.h):
+//
+//   mpirun -n 5 acausim sweep spec.json --out DIR --mpi [--resume]
+//
+// rank 0 validates the spec and hands runs to the 4 workers one at a time as they finish;
+// the workers run them with executeSweepRun (their own ModelCache) and write the run files;
+// rank 0 writes the same DIR/summary.csv, and DIR/mpi_ranks.csv. In an sbatch script:
+//
+//   #!/bin/bash
+//   #SBATCH --job-name=sweep --nodes=4 --ntasks-per-node=16 --time=02:00:00
+//   srun --mpi=pmix acausim sweep spec.json --out results --mpi --resume
 
 #include <map>
 #include <memory>
@@ -159,6 +172,29 @@ struct SweepOutcome {
   double seconds = 0.0;
 };
 
+/// The runs of one invocation: this shard's run indices and those still to do.
+struct SweepPlan {
+  std::vector<std::size_t> mine;     // this shard's run indices, in run order
+  std::vector<std::size_t> pending;  // those without a valid record in DIR/done: to run now
+  std::size_t skipped = 0;           // those complete from an earlier invocation (--resume)
+};
+
+/// Prepares settings.outDir (creates it, writes or checks spec.json, removes this shard's
+/// stale temporaries) and finds the runs left to do. Throws SweepSpecError for a directory
+/// that holds another sweep, or results of this one without settings.resume.
+SweepPlan planSweep(const SweepSpec& spec, const SweepSettings& settings);
+
+/// Writes DIR/summary.csv for plan.mine in run order: a run's record is taken from
+/// `collected` if there, else read from DIR/done. Returns runs, skipped, failed, terminated.
+/// Throws std::runtime_error if a run has no valid record.
+SweepOutcome writeSweepSummary(const SweepSpec& spec, const std::string& outDir, const SweepPlan& plan,
+                               const std::map<std::size_t, SweepRecord>& collected);
+
+/// The progress line on a terminal ("\r  sweep: 3/12 runs, 0 failed, ..."); remainingSeconds
+/// < 0 shows an unknown ETA; `done` ends the line.
+void showSweepProgress(std::ostream& err, std::size_t complete, std::size_t total, std::size_t failed, double elapsedSeconds,
+                       double remainingSeconds, bool done);
+
 /// The whole sweep into settings.outDir (spec already validated). Throws SweepSpecError
 /// for a directory that holds another sweep, std::runtime_error for I/O problems.
 SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache,
@@ -169,5 +205,12 @@ SweepOutcome mergeSweeps(const std::vector<std::string>& dirs, const std::string
 
 /// Reads DIR/done/ID.json; nullopt if absent or unreadable.
 std::optional<SweepRecord> readSweepRecord(const std::string& path);
+/// A record as the JSON text of DIR/done/ID.json (`axes` names its values), and back
+/// (nullopt if the text is not a record). The MPI mode sends records in this form.
+std::string sweepRecordText(const SweepRecord& record, const std::vector<std::string>& axes);
+std::optional<SweepRecord> parseSweepRecord(const std::string& text);
+
+/// Writes text to a temporary name beside path and renames it: readers see all or nothing.
+void writeFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace acausim::models

@@ -7,11 +7,15 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "engine/model/ModelError.h"
 #include "models/Sweep.h"
+#ifdef ACAUSIM_HAVE_MPI
+#include "models/SweepMpi.h"
+#endif
 
 namespace acausim::models {
 
@@ -21,6 +25,9 @@ const char* kSweepUsage = R"(sweeps:
       DIR/summary.csv has one row per run, DIR/runs/ID.csv|mat the saved series.
       --shard K/N runs only the indices i with i % N == K-1 (Slurm: K = $SLURM_ARRAY_TASK_ID);
       --resume completes an interrupted sweep in the same DIR.
+  mpirun -n R acausim sweep SPEC.json --out DIR --mpi [--shard K/N] [--resume]
+      the same across the R ranks of an MPI job: rank 0 hands runs to the R-1 others
+      (built with MPI only; DIR/mpi_ranks.csv says which rank did which run).
       Exit status: the number of failed runs (capped at 125); 2 also for a bad spec.
   acausim sweep-merge DIR... --out DIR
       merges the outputs of shards into one directory and summary.csv.
@@ -66,11 +73,21 @@ int guarded(std::ostream& err, F&& body) {
 }  // namespace
 
 int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  return guarded(err, [&] {
+#ifdef ACAUSIM_HAVE_MPI
+  // With --mpi every rank runs this command line: MPI starts first so that only rank 0
+  // reports (a bad command line is the same bad command line on every rank).
+  std::optional<MpiSession> mpi;
+  if (args.size() > 2 && std::find(args.begin() + 2, args.end(), "--mpi") != args.end()) mpi.emplace();
+  std::ostringstream silenced;
+  std::ostream& report = mpi && mpi->rank() != 0 ? silenced : err;
+#else
+  std::ostream& report = err;
+#endif
+  return guarded(report, [&] {
     std::string specPath;
     SweepSettings settings;
     settings.progress = isatty(STDERR_FILENO) && &err == &std::cerr;
-    bool quiet = false;
+    bool quiet = false, useMpi = false;
     for (std::size_t i = 2; i < args.size(); ++i) {
       const std::string& a = args[i];
       auto value = [&]() -> std::string {
@@ -88,6 +105,7 @@ int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std
         settings.shardIndex = k - 1;
         settings.shardCount = n;
       } else if (a == "--resume") settings.resume = true;
+      else if (a == "--mpi") useMpi = true;
       else if (a == "--progress") settings.progress = true;
       else if (a == "--quiet") {
         quiet = true;
@@ -98,6 +116,17 @@ int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std
     }
     if (specPath.empty()) throw SweepUsageError("sweep: missing SPEC.json");
     if (settings.outDir.empty()) throw SweepUsageError("sweep: missing --out DIR");
+    if (useMpi) {
+#ifdef ACAUSIM_HAVE_MPI
+      if (settings.jobs > 0)
+        throw SweepUsageError("--jobs does not apply with --mpi: each rank runs one run at a time; start more ranks (mpirun -n N)");
+      if (!mpi) throw SweepUsageError("--mpi: MPI was not started");  // --mpi given only as another option's value
+      return runMpiSweep(*mpi, specPath, settings, quiet, out, report);
+#else
+      throw SweepUsageError("--mpi: this acausim was built without MPI; install OpenMPI (Debian: openmpi-bin, libopenmpi-dev) "
+                            "and configure with -DACAUSIM_MPI=ON");
+#endif
+    }
     std::ifstream in(specPath);
     if (!in) throw SweepUsageError("sweep: cannot read '" + specPath + "'");
     std::stringstream text;
