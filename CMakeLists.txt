@@ -27,11 +27,15 @@ if(ACAUSIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunlinsolklu sunlinsoldense sunmatrixsparse sunmatrixdense)
+find_package(SUNDIALS REQUIRED COMPONENTS ida nvecserial sunlinsoldense sunmatrixsparse sunmatrixdense)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+# KLU itself (SuiteSparse), for engine/solve/KluLinearSolver: ordering once per pattern and
+# a fresh factorization per matrix, which SUNDIALS' KLU module cannot do.
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
 
 # ---- engine: knows nothing of mechanics ----
 add_library(acausim_engine
@@ -56,15 +60,17 @@ add_library(acausim_engine
   engine/solve/Initialization.cpp
   engine/solve/IntegratorLayout.cpp
   engine/solve/ResultSink.cpp
+  engine/solve/KluLinearSolver.cpp
   engine/solve/Simulation.cpp
   engine/io/CsvWriter.cpp
   engine/io/SummaryJson.cpp
   engine/io/MatWriter.cpp
 )
 target_include_directories(acausim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(acausim_engine PRIVATE ${KLU_INCLUDE_DIR})
 target_link_libraries(acausim_engine
   PUBLIC Threads::Threads
-  PRIVATE PkgConfig::MATIO SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunlinsolklu SUNDIALS::sunlinsoldense
+  PRIVATE PkgConfig::MATIO ${KLU_LIBRARY} SUNDIALS::ida SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense Eigen3::Eigen)
 
 # ---- components: knows nothing of IDA ----

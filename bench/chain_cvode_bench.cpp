@@ -71,6 +71,9 @@ struct RunResult {
   double seconds = 0;
   long steps = 0;
   long rhsEvaluations = 0;
+  long jacobianEvaluations = 0;
+  long nonzeros = 0;
+  long unknowns = 0;
   bool ok = true;
   std::string error;
 };
@@ -217,7 +220,8 @@ std::shared_ptr<const acausim::CompiledModel> compileChain(int n, double& second
   return model;
 }
 
-RunResult runAcausim(const std::shared_ptr<const acausim::CompiledModel>& model, int n, double tolerance, double endTime) {
+RunResult runAcausim(const std::shared_ptr<const acausim::CompiledModel>& model, int n, double tolerance, double endTime,
+                     acausim::LinearSolverKind linearSolver = acausim::LinearSolverKind::Klu) {
   RunResult result;
   const acausim::ParameterValues parameters(model);
   acausim::SimulationOptions options = acausim::models::findModel("chain")->defaults;
@@ -226,6 +230,7 @@ RunResult runAcausim(const std::shared_ptr<const acausim::CompiledModel>& model,
   options.outputInterval = kInterval;
   options.relativeTolerance = tolerance;
   options.absoluteTolerance = tolerance;
+  options.linearSolver = linearSolver;
   JointSink sink(n);
   const auto start = Clock::now();
   try {
@@ -233,6 +238,9 @@ RunResult runAcausim(const std::shared_ptr<const acausim::CompiledModel>& model,
     const acausim::SimulationReport report = simulation.run(options, sink);
     result.steps = report.statistics.steps;
     result.rhsEvaluations = report.statistics.residualEvaluations;
+    result.jacobianEvaluations = report.statistics.jacobianEvaluations;
+    result.nonzeros = report.statistics.jacobianNonzeros;
+    result.unknowns = report.statistics.integratorUnknowns;
   } catch (const std::exception& e) {
     result.ok = false;
     result.error = e.what();
@@ -384,8 +392,20 @@ int main(int argc, char** argv) {
     const double aPer = along.ok ? along.seconds / 10.0 : NAN, cPer = clong.ok ? clong.seconds / 10.0 : NAN;
     std::printf("%5d %8s | 10 s run: acausim %.4f s/s (tol %.0e), CVODE %.4f s/s (tol %.0e), ratio %.2f; compile %.3f s\n", n, "", aPer, aTol, cPer, cTol,
                 aPer / cPer, compileSeconds);
+    // Engine profile at one tolerance (1e-8, 1 s): KLU against IDA's dense LU on the same
+    // compiled model, with the evaluation counts and the iteration matrix's size.
+    const RunResult klu = best(repeat, [&] { return runAcausim(model, n, 1e-8, 1.0, acausim::LinearSolverKind::Klu); });
+    RunResult dense;
+    dense.ok = false;
+    if (klu.ok && 4.0 * klu.seconds <= longBudget)
+      dense = best(repeat, [&] { return runAcausim(model, n, 1e-8, 1.0, acausim::LinearSolverKind::Dense); });
+    std::printf("%5d %8s | profile 1e-8, 1 s: %ld unknowns, %ld nonzeros, %ld steps, %ld residuals, %ld Jacobians; KLU %.4f s, dense %.4f s\n", n, "",
+                klu.unknowns, klu.nonzeros, klu.steps, klu.rhsEvaluations, klu.jacobianEvaluations, klu.seconds, dense.ok ? dense.seconds : NAN);
     std::fflush(stdout);
-    body << "    {\"n\": " << n << ", \"compile_s\": " << json(compileSeconds) << ", \"reference_steps\": " << reference.steps
+    body << "    {\"n\": " << n << ", \"compile_s\": " << json(compileSeconds)
+         << ",\n     \"profile\": {\"tol\": 1e-8, \"unknowns\": " << klu.unknowns << ", \"nonzeros\": " << klu.nonzeros << ", \"steps\": " << klu.steps
+         << ", \"residuals\": " << klu.rhsEvaluations << ", \"jacobians\": " << klu.jacobianEvaluations << ", \"klu_s\": " << json(klu.ok ? klu.seconds : NAN)
+         << ", \"dense_s\": " << json(dense.ok ? dense.seconds : NAN) << ", \"dense_steps\": " << dense.steps << "}" << ", \"reference_steps\": " << reference.steps
          << ",\n     \"matched\": [" << matched.str() << "],\n     \"long\": {\"acausim_tol\": " << json(aTol) << ", \"acausim_s_per_s\": " << json(aPer)
          << ", \"acausim_steps\": " << along.steps << ", \"cvode_tol\": " << json(cTol) << ", \"cvode_s_per_s\": " << json(cPer)
          << ", \"cvode_steps\": " << clong.steps << ", \"ratio\": " << json(aPer / cPer) << "},\n     \"acausim_scan\": " << scanJson(acausimScan)

@@ -92,9 +92,17 @@ def cvode_section(path):
         return ""
     with open(path) as f:
         data = json.load(f)
-    matched_rows, long_rows = [], []
+    matched_rows, long_rows, profile_rows = [], [], []
     for size in data["sizes"]:
         n = size["n"]
+        pr = size.get("profile")
+        if pr:
+            profile_rows.append([
+                n, fmt_time_ms(size["compile_s"] * 1e3), fmt_int(pr["unknowns"]), fmt_int(pr["nonzeros"]),
+                fmt_int(pr["steps"]), fmt_int(pr["residuals"]), fmt_int(pr["jacobians"]),
+                fmt_time_ms(pr["klu_s"] * 1e3) if pr["klu_s"] is not None else "–",
+                fmt_time_ms(pr["dense_s"] * 1e3) if pr["dense_s"] is not None else "skipped",
+            ])
         for m in size["matched"]:
             matched_rows.append([
                 n, fmt_sci(m["target"]),
@@ -139,6 +147,14 @@ means "not met within the budget"). After a few seconds the longer chains move c
 measure cost, not accuracy. *Compile* is acausim's compilation of the model (once per n).
 
 {table(["n", "acausim tol", "acausim per s", "acausim steps", "CVODE tol", "CVODE per s", "CVODE steps", "ratio", "compile"], long_rows)}
+
+Engine profile, one 1 s run per n at rtol = atol = 1e-8 (outputs every 0.01 s): compile
+time, the integrator's unknowns and the nonzeros of its iteration matrix dF/dy + cj dF/dy',
+integrator steps, residual and Jacobian evaluations, and the wall time with the KLU sparse
+solver against IDA's dense LU on the same compiled model (*skipped* where the dense run
+would exceed the long budget).
+
+{table(["n", "compile", "unknowns", "nonzeros", "steps", "residuals", "Jacobians", "KLU wall", "dense wall"], profile_rows)}
 
 The CVODE side is the best case for a hand-written code: minimal coordinates (2n states, no
 constraints), no index reduction, no algebraic unknowns. acausim integrates the

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "engine/expr/Transform.h"
+#include "engine/structure/BlockTriangular.h"
 #include "engine/model/ModelError.h"
 
 namespace acausim {
@@ -21,6 +23,48 @@ structure::JacobianEntry entryLookup(const CompiledModel& model, const std::vect
   };
 }
 
+// True if the expression has no leaf that can change during a run (variables, time, event
+// inputs); parameters and constants only.
+bool dependsOnParametersOnly(const Expression& e) {
+  for (Operation kind : {Operation::Variable, Operation::Time, Operation::Discrete, Operation::PreVariable,
+                         Operation::PreDiscrete, Operation::Mode, Operation::SampleFlag, Operation::Initial})
+    if (containsLeaf(e, kind)) return false;
+  return true;
+}
+
+// True if the level's chosen square submatrix has the same determinant at every point of a
+// run: it can be permuted to triangular form (its block lower triangular decomposition has
+// only 1x1 blocks, so its perfect matching is unique and the determinant is the product of
+// the matched entries) and every matched entry depends on parameters only. The selection
+// was made where that determinant is nonzero, so such a level stays a valid choice.
+bool hasConstantDeterminant(const CompiledModel& model, const structure::DummyLevel& level) {
+  if (level.chosen.size() != level.equations.size()) return false;
+  const long long n = model.variableCount();
+  auto entry = [&](int e, int z) -> const Expression* {
+    const auto found = model.jacobianEntryIndex.find(static_cast<long long>(e) * n + z);
+    return found == model.jacobianEntryIndex.end() ? nullptr : &model.jacobian[found->second].value;
+  };
+  structure::StructuralSystem pattern;
+  for (std::size_t c = 0; c < level.chosen.size(); ++c) pattern.addVariable();
+  for (int e : level.equations) {
+    std::vector<int> columns;
+    for (std::size_t c = 0; c < level.chosen.size(); ++c)
+      if (entry(e, level.chosen[c])) columns.push_back(static_cast<int>(c));
+    pattern.addEquation(std::move(columns));
+  }
+  const structure::Matching matching =
+      structure::maximumMatching(pattern, std::vector<bool>(level.chosen.size(), true));
+  for (const auto& block : structure::blockLowerTriangular(pattern, matching)) {
+    if (block.size() != 1) return false;
+    const int row = block.front();
+    const int column = matching.equationToVariable[row];
+    if (column < 0) return false;
+    const Expression* value = entry(level.equations[row], level.chosen[column]);
+    if (!value || !dependsOnParametersOnly(*value)) return false;
+  }
+  return true;
+}
+
 std::vector<structure::StateSelect> priorities(const CompiledModel& model) {
   std::vector<structure::StateSelect> p(model.variableCount());
   for (int v = 0; v < model.variableCount(); ++v)
@@ -34,9 +78,13 @@ structure::DummySelection selectStates(const CompiledModel& model, const std::ve
   return structure::selectDummyDerivatives(model.structure, model.matching, entryLookup(model, jacobianValues), priorities(model));
 }
 
-std::vector<double> stateSelectionQuality(const CompiledModel& model, const structure::DummySelection& selection,
+std::vector<double> stateSelectionQuality(const CompiledModel& model, const IntegratorLayout& layout,
                                           const std::vector<double>& jacobianValues) {
-  return structure::selectionQuality(model.structure, selection, entryLookup(model, jacobianValues), priorities(model));
+  structure::DummySelection monitored;
+  for (std::size_t l = 0; l < layout.selection.levels.size(); ++l)
+    if (l >= layout.levelIsConstant.size() || !layout.levelIsConstant[l]) monitored.levels.push_back(layout.selection.levels[l]);
+  if (monitored.levels.empty()) return {};
+  return structure::selectionQuality(model.structure, monitored, entryLookup(model, jacobianValues), priorities(model));
 }
 
 IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::DummySelection selection) {
@@ -127,6 +175,7 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
     const int row = layout.modelEquations + static_cast<int>(k);
     layout.orderReductionPositions.push_back({position(layout.orderReductions[k].first, row), position(layout.orderReductions[k].second, row)});
   }
+  for (const auto& level : selection.levels) layout.levelIsConstant.push_back(hasConstantDeterminant(model, level) ? 1 : 0);
   layout.selection = std::move(selection);
   return layout;
 }

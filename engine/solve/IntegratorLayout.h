@@ -34,6 +34,17 @@ struct IntegratorLayout {
   // whether it enters through y' (multiplied by cj)
   std::vector<int> entryPosition;
   std::vector<char> entryThroughDerivative;
+  // Per selection level: 1 if every entry of the chosen square submatrix (the level's
+  // equations by its chosen candidates) depends on parameters only. Such a submatrix has the
+  // determinant it had when it was chosen, nonzero, at every point of the run, so the level
+  // can never become a bad choice and the run-time quality check skips it (for a chain of
+  // bodies the chosen dummies are frame positions with coefficient 1: nothing to monitor).
+  std::vector<char> levelIsConstant;
+  bool needsSelectionMonitoring() const {
+    for (char c : levelIsConstant)
+      if (!c) return true;
+    return false;
+  }
   int nonzeros() const { return static_cast<int>(rowIndex.size()); }
 };
 
@@ -44,8 +55,10 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
 /// (one value per model.jacobian entry).
 structure::DummySelection selectStates(const CompiledModel& model, const std::vector<double>& jacobianValues);
 
-/// Quality of an existing selection at a new point (see structure::selectionQuality).
-std::vector<double> stateSelectionQuality(const CompiledModel& model, const structure::DummySelection& selection,
+/// Quality of the layout's selection at a new point (see structure::selectionQuality), for
+/// the levels that are not constant (IntegratorLayout::levelIsConstant); constant levels
+/// are left out of the result.
+std::vector<double> stateSelectionQuality(const CompiledModel& model, const IntegratorLayout& layout,
                                           const std::vector<double>& jacobianValues);
 
 /// Names of the integrator's differential unknowns ("states"), for describe and logs.

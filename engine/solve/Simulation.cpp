@@ -4,7 +4,6 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -18,6 +17,7 @@
 #include "engine/model/ModelError.h"
 #include "engine/solve/Initialization.h"
 #include "engine/solve/IntegratorLayout.h"
+#include "engine/solve/KluLinearSolver.h"
 
 namespace acausim {
 
@@ -259,12 +259,6 @@ struct Simulation::Impl {
                               N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
-      // A new matrix gets a fresh KLU factorization with its own pivoting. KLU's refactor
-      // reuses the previous pivot order and fails on every retry when a pivot entry has
-      // become exactly zero (a one-sided damper whose speed changed sign), which IDA can
-      // only answer by shrinking the step without end.
-      if (self->options.linearSolver == LinearSolverKind::Klu)
-        SUNLinSol_KLUReInit(self->linearSolver, J, std::max(self->layout.nonzeros(), 1), SUNKLU_REINIT_PARTIAL);
       if (self->options.jacobian == JacobianKind::FiniteDifference)
         return self->finiteDifferenceJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
       self->symbolicJacobian(t, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp), J);
@@ -315,7 +309,7 @@ struct Simulation::Impl {
     if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");
     if (options.linearSolver == LinearSolverKind::Klu) {
       matrix = checkPointer(SUNSparseMatrix(n, n, std::max(layout.nonzeros(), 1), CSC_MAT, context), "SUNSparseMatrix");
-      linearSolver = checkPointer(SUNLinSol_KLU(y, matrix, context), "SUNLinSol_KLU");
+      linearSolver = checkPointer(makeKluLinearSolver(matrix, context), "makeKluLinearSolver");
     } else {
       matrix = checkPointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix");
       linearSolver = checkPointer(SUNLinSol_Dense(y, matrix, context), "SUNLinSol_Dense");
@@ -508,7 +502,7 @@ struct Simulation::Impl {
     if (!force && --stepsUntilSelectionCheck > 0) return false;
     jacobianAtCurrentPoint(t);
     if (!force) {
-      const std::vector<double> quality = stateSelectionQuality(*model, layout.selection, jacobianValues);
+      const std::vector<double> quality = stateSelectionQuality(*model, layout, jacobianValues);
       double worst = 1.0;
       for (double q : quality)
         if (q < worst) worst = q;  // NaN (no information) is ignored
@@ -847,7 +841,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
       s.updateStopTime(t);
       continue;
     }
-    if (s.checkSelection) {
+    if (s.checkSelection && s.layout.needsSelectionMonitoring()) {
       s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));
       if (s.reselectIfBetter(t, false)) s.restartIntegrator(t);
     }

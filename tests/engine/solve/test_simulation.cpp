@@ -8,6 +8,8 @@
 #include "models/Registry.h"
 #include "engine/model/ModelError.h"
 #include "models/SeriesAnalysis.h"
+#include "engine/solve/Initialization.h"
+#include "engine/solve/IntegratorLayout.h"
 #include "tests/TestSupport.h"
 
 using namespace acausim;
@@ -151,4 +153,30 @@ TEST(Simulation, DerivedParametersFollowOverrides) {
   Model m;
   auto run = test_support::simulate(m, tight(0.1, 0.1), {{"a", 3.0}});
   EXPECT_DOUBLE_EQ(run.results.series("x").back(), 9.0);
+}
+
+// A level whose chosen submatrix is triangular with parameter-only diagonal keeps its
+// determinant everywhere, so the run does not monitor it (IntegratorLayout::levelIsConstant).
+// The chain's dummies are frame positions with coefficient 1: nothing to monitor, so no
+// quality checks run. The Cartesian pendulum's constraint x^2 + y^2 = L^2 has the
+// state-dependent pivot 2x or 2y, which must stay monitored (it is re-selected above).
+TEST(Simulation, OnlyStateDependentSelectionLevelsAreMonitored) {
+  auto layoutOf = [](const std::string& name, const models::StructuralValues& s) {
+    const auto model = compileModel(*build(name, s));
+    const std::vector<double> parameters = ParameterValues(model).evaluate();
+    const InitializationResult init = initializeConsistently(*model, parameters, 0.0);
+    std::vector<double> work, jacobian(model->jacobian.size());
+    model->jacobianTape.initializeWork(work);
+    model->loadInputs(work, init.values, parameters, 0.0);
+    model->jacobianTape.evaluate(work.data());
+    model->jacobianTape.gatherOutputs(work.data(), jacobian.data());
+    return makeIntegratorLayout(*model, selectStates(*model, jacobian));
+  };
+  const IntegratorLayout chain = layoutOf("chain", {{"n", 4}});
+  ASSERT_FALSE(chain.levelIsConstant.empty());
+  EXPECT_FALSE(chain.needsSelectionMonitoring());
+  const IntegratorLayout pendulum = layoutOf("pendulum_cartesian", {});
+  ASSERT_FALSE(pendulum.levelIsConstant.empty());
+  EXPECT_TRUE(pendulum.needsSelectionMonitoring());
+  for (char constant : pendulum.levelIsConstant) EXPECT_FALSE(constant);
 }
