@@ -3,10 +3,25 @@
 namespace acausim::components::planar {
 
 Body::Body(std::string name, double mass, double inertia, double gravity, BodyStart start) : Component(std::move(name)) {
-  frame_a = makeFrame(*this, "frame_a");
   m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
   I = parameter("I", inertia, {.unit = "kg.m2", .description = "moment of inertia about the centre of mass", .min = 0.0});
   g = parameter("g", gravity, {.unit = "m/s2", .description = "gravity along -y"});
+  gx = 0.0;
+  gy = -g;
+  build(start);
+}
+
+Body::Body(std::string name, double mass, double inertia, const World& world, BodyStart start) : Component(std::move(name)) {
+  m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
+  I = parameter("I", inertia, {.unit = "kg.m2", .description = "moment of inertia about the centre of mass", .min = 0.0});
+  gx = world.gx;
+  gy = world.gy;
+  g = sqrt(gx * gx + gy * gy);
+  build(start);
+}
+
+void Body::build(BodyStart start) {
+  frame_a = makeFrame(*this, "frame_a");
   const bool p = start.fixedPosition, v = start.fixedVelocity;
   const StateSelect ss = start.stateSelect;
   x = variable("x", {.unit = "m", .start = start.x, .fixed = p, .stateSelect = ss});
@@ -21,18 +36,32 @@ Body::Body(std::string name, double mass, double inertia, double gravity, BodySt
   equation(der(x) == vx, "velocity x");
   equation(der(y) == vy, "velocity y");
   equation(der(phi) == w, "angular velocity");
-  equation(m * der(vx) == frame_a.fx, "Newton x");
-  equation(m * der(vy) == frame_a.fy - m * g, "Newton y");
+  equation(m * der(vx) == frame_a.fx + m * gx, "Newton x");
+  equation(m * der(vy) == frame_a.fy + m * gy, "Newton y");
   equation(I * der(w) == frame_a.tau, "Euler");
 }
 
 Expression Body::kineticEnergy() const { return 0.5 * m * (vx * vx + vy * vy) + 0.5 * I * w * w; }
-Expression Body::potentialEnergy() const { return m * g * y; }
+Expression Body::potentialEnergy() const { return -m * (gx * x + gy * y); }
 
 PointMass::PointMass(std::string name, double mass, double gravity, BodyStart start) : Component(std::move(name)) {
-  frame_a = makeFrame(*this, "frame_a");
   m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
   g = parameter("g", gravity, {.unit = "m/s2", .description = "gravity along -y"});
+  gx = 0.0;
+  gy = -g;
+  build(start);
+}
+
+PointMass::PointMass(std::string name, double mass, const World& world, BodyStart start) : Component(std::move(name)) {
+  m = parameter("m", mass, {.unit = "kg", .description = "mass", .min = 0.0});
+  gx = world.gx;
+  gy = world.gy;
+  g = sqrt(gx * gx + gy * gy);
+  build(start);
+}
+
+void PointMass::build(BodyStart start) {
+  frame_a = makeFrame(*this, "frame_a");
   const bool p = start.fixedPosition, v = start.fixedVelocity;
   const StateSelect ss = start.stateSelect;
   x = variable("x", {.unit = "m", .start = start.x, .fixed = p, .stateSelect = ss});
@@ -43,12 +72,12 @@ PointMass::PointMass(std::string name, double mass, double gravity, BodyStart st
   equation(frame_a.y == y, "position y");
   equation(der(x) == vx, "velocity x");
   equation(der(y) == vy, "velocity y");
-  equation(m * der(vx) == frame_a.fx, "Newton x");
-  equation(m * der(vy) == frame_a.fy - m * g, "Newton y");
+  equation(m * der(vx) == frame_a.fx + m * gx, "Newton x");
+  equation(m * der(vy) == frame_a.fy + m * gy, "Newton y");
   equation(frame_a.tau == 0.0, "no torque on a particle");
 }
 
 Expression PointMass::kineticEnergy() const { return 0.5 * m * (vx * vx + vy * vy); }
-Expression PointMass::potentialEnergy() const { return m * g * y; }
+Expression PointMass::potentialEnergy() const { return -m * (gx * x + gy * y); }
 
 }  // namespace acausim::components::planar

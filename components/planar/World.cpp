@@ -12,4 +12,10 @@ Fixed::Fixed(std::string name, double xPosition, double yPosition, double angle)
   equation(frame.phi == phi0, "fixed phi");
 }
 
+World::World(std::string name, double gravityX, double gravityY, double xPosition, double yPosition, double angle)
+    : Fixed(std::move(name), xPosition, yPosition, angle) {
+  gx = parameter("gx", gravityX, {.unit = "m/s2", .description = "gravity, x component (world frame)"});
+  gy = parameter("gy", gravityY, {.unit = "m/s2", .description = "gravity, y component (world frame)"});
+}
+
 }  // namespace acausim::components::planar

@@ -254,6 +254,67 @@ TEST(Planar, PendulumWithPointMassAtTip) {
   EXPECT_NEAR(period / exact, 1.0, 1e-6);
 }
 
+// A World's gravity field (gx, gy) acts on every body and point mass built with it: a free
+// body falls along the field, x = gx t^2/2, y = gy t^2/2 (exact for constant force), and a
+// pendulum (rod + tip mass) in the field tilted by gamma hangs along the field direction and
+// swings about it with the period of the untilted pendulum (only |g| enters); one override
+// of world.gx / world.gy turns the field for the whole mechanism.
+class TiltedWorld : public Component {
+ public:
+  TiltedWorld(double gx, double gy, double pendulumStart) : Component("") {
+    auto& world = add<World>("world", gx, gy);
+    auto& free = add<Body>("free", 2.0, 0.1, world, BodyStart{.fixedPosition = true, .fixedVelocity = true});
+    (void)free;
+    auto& joint = add<Revolute>("joint", JointActuation::Free, JointStart{.position = pendulumStart, .fixedPosition = true, .fixedVelocity = true});
+    auto& toCentre = add<FixedTranslation>("rod_a", 0.25);
+    auto& rod = add<Body>("rod", 1.0, 1.0 * 0.25 / 12, world);
+    auto& toTip = add<FixedTranslation>("rod_b", 0.25);
+    auto& tip = add<PointMass>("tip", 0.7, world);
+    connect(world.frame, joint.frame_a);
+    connect(joint.frame_b, toCentre.frame_a);
+    connect(toCentre.frame_b, rod.frame_a);
+    connect(rod.frame_a, toTip.frame_a);
+    connect(toTip.frame_b, tip.frame_a);
+  }
+};
+
+TEST(Planar, WorldGravityFieldActsOnEveryBodyBuiltWithIt) {
+  const double gamma = 0.3, g = 9.81;
+  const double gx = g * std::sin(gamma), gy = -g * std::cos(gamma);
+  const double down = std::atan2(gy, gx);  // the field's direction, the hanging angle
+  {  // released exactly along the field: the pendulum stays; the free body falls along it
+    const auto run = simulate(TiltedWorld(gx, gy, down), 1.0, 1e-10);
+    EXPECT_NEAR(run->table.series("free.x").back(), 0.5 * gx, 1e-8);
+    EXPECT_NEAR(run->table.series("free.y").back(), 0.5 * gy, 1e-8);
+    for (double phi : run->table.series("joint.phi")) ASSERT_NEAR(phi, down, 1e-9);
+  }
+  // small swing about the field: 2 pi sqrt(I_pivot / (|g| (m r + M l))), to 1e-4 (the
+  // amplitude 0.01 rad lengthens the period by theta0^2/16 ~ 6e-6)
+  const double m = 1.0, l = 0.5, M = 0.7;
+  const double ipivot = m * l * l / 3 + M * l * l, moment = g * (m * l / 2 + M * l);
+  const auto run = simulate(TiltedWorld(gx, gy, down + 0.01), 10.0, 1e-10);
+  const auto& t = run->table.times();
+  const double period = meanPeriod(models::upwardCrossings(t, shifted(run->table.series("joint.phi"), -down), run->table.series("joint.w")));
+  EXPECT_NEAR(period / (2 * pi * std::sqrt(ipivot / moment)), 1.0, 1e-4);
+  // the whole mechanism follows the overrides: the untilted field (0, -g) hangs it at -pi/2
+  const auto model = compileModel(TiltedWorld(gx, gy, -pi / 2));
+  ParameterValues parameters(model);
+  parameters.set("world.gx", 0.0);
+  parameters.set("world.gy", -g);
+  Simulation simulation(model, parameters);
+  SimulationOptions options;
+  options.endTime = 1.0;
+  options.outputInterval = 0.1;
+  options.relativeTolerance = options.absoluteTolerance = 1e-10;
+  ResultTable table;
+  simulation.run(options, table);
+  EXPECT_NEAR(table.series("free.x").back(), 0.0, 1e-9);
+  EXPECT_NEAR(table.series("free.y").back(), -0.5 * g, 1e-8);
+  for (double phi : table.series("joint.phi")) ASSERT_NEAR(phi, -pi / 2, 1e-9);
+}
+
+TEST(PlanarJacobian, BodiesInAWorldField) { checkResidualAndJacobian(TiltedWorld(2.0, -9.0, -1.0)); }
+
 TEST(Planar, SpinningRodPivotReactionIsCentripetal) {
   const double w0 = 3.0, m = 2.0, l = 0.8;
   Spinner model(w0);
