@@ -60,6 +60,7 @@ add_library(acausim_engine
   engine/solve/Initialization.cpp
   engine/solve/IntegratorLayout.cpp
   engine/solve/ResultSink.cpp
+  engine/solve/ExplicitElimination.cpp
   engine/solve/KluLinearSolver.cpp
   engine/solve/Simulation.cpp
   engine/io/CsvWriter.cpp

@@ -13,6 +13,7 @@
 #include "engine/io/MatWriter.h"
 #include "engine/io/SummaryJson.h"
 #include "engine/model/ModelError.h"
+#include "engine/solve/ExplicitElimination.h"
 #include "engine/solve/IntegratorLayout.h"
 #include "engine/solve/Initialization.h"
 #include "models/Registry.h"
@@ -49,6 +50,8 @@ run options:
   --jacobian symbolic|fd         iteration matrix from the symbolic Jacobian (default) or
                                  from coloured finite differences
   --no-dynamic-states    keep the initial state selection for the whole run
+  --no-elimination       integrate every unknown (no explicit elimination of the
+                         algebraic unknowns that one equation gives explicitly)
   --interpolate-outputs  do not step onto output instants; interpolate rows between steps
                          (fewer steps; algebraic outputs such as forces are less accurate)
   --max-step H           largest integrator step [s]
@@ -83,6 +86,7 @@ struct RunArguments {
   LinearSolverKind linearSolver = LinearSolverKind::Klu;
   JacobianKind jacobian = JacobianKind::Symbolic;
   bool dynamicStates = true;
+  bool elimination = true;
   bool interpolateOutputs = false;
   bool quiet = false;
   bool progress = false;
@@ -134,6 +138,8 @@ RunArguments parseRun(const std::vector<std::string>& args, std::size_t first) {
       else throw UsageError("--jacobian must be symbolic or fd, got '" + v + "'");
     } else if (a == "--no-dynamic-states") {
       r.dynamicStates = false;
+    } else if (a == "--no-elimination") {
+      r.elimination = false;
     } else if (a == "--interpolate-outputs") {
       r.interpolateOutputs = true;
     } else if (a == "--quiet") {
@@ -215,9 +221,13 @@ int commandDescribe(const std::vector<std::string>& args, std::ostream& out) {
     const auto states = stateNames(m, layout);
     out << "states at t = " << definition.defaults.startTime << " (" << states.size() << "):";
     for (const auto& name : states) out << " " << name;
-    out << "\nintegrator unknowns:     " << layout.size << " (" << layout.size - static_cast<int>(states.size()) << " algebraic)\n";
-    out << "Jacobian nonzeros:       " << layout.nonzeros() << " in dF/dy + cj dF/dy' (" << s.jacobianEntries
-        << " symbolic entries dF/dv)\n";
+    out << "\nunknowns of the selection: " << layout.size << " (" << layout.size - static_cast<int>(states.size()) << " algebraic), "
+        << layout.nonzeros() << " nonzeros in dF/dy + cj dF/dy' (" << s.jacobianEntries << " symbolic entries dF/dv)\n";
+    const ExplicitElimination elimination = eliminateExplicitUnknowns(m, layout, values);
+    const IntegratorLayout& integrated = elimination.active() ? elimination.reduced() : layout;
+    out << "explicit elimination:    " << elimination.variables().size() << " unknowns given explicitly by one equation each\n";
+    out << "integrator unknowns:     " << integrated.size << " (" << integrated.size - static_cast<int>(states.size()) << " algebraic)\n";
+    out << "Jacobian nonzeros:       " << integrated.nonzeros() << " in the integrator's iteration matrix\n";
   } catch (const ModelError& e) {
     out << "state selection at the start could not be made: " << e.what() << "\n";
   }
@@ -251,6 +261,7 @@ int commandRun(const std::vector<std::string>& args, std::ostream& out, std::ost
   options.linearSolver = a.linearSolver;
   options.jacobian = a.jacobian;
   options.dynamicStateSelection = a.dynamicStates;
+  options.explicitElimination = a.elimination;
   options.stopAtOutputTimes = !a.interpolateOutputs;
   if (!(options.endTime >= options.startTime)) throw UsageError("--t-end must not be before the start time");
   if (!(options.outputInterval > 0)) throw UsageError("--dt must be positive");

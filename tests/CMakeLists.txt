@@ -18,7 +18,8 @@ acausim_add_test(test_expr engine/expr/test_expression.cpp engine/expr/test_diff
 acausim_add_test(test_model engine/model/test_flatten.cpp)
 acausim_add_test(test_transform engine/transform/test_alias_elimination.cpp engine/transform/test_index_reduction.cpp engine/transform/test_balance_check.cpp)
 acausim_add_test(test_compile engine/compile/test_tape.cpp engine/compile/test_jacobian.cpp)
-acausim_add_test(test_solve engine/solve/test_simulation.cpp engine/solve/test_errors.cpp engine/solve/test_events.cpp)
+acausim_add_test(test_solve engine/solve/test_simulation.cpp engine/solve/test_errors.cpp engine/solve/test_events.cpp
+  engine/solve/test_explicit_elimination.cpp)
 acausim_add_test(test_models models/test_models.cpp models/test_command_line.cpp)
 
 file(GLOB ACAUSIM_EXTRA_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/components/*)

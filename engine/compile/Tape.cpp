@@ -81,6 +81,13 @@ int TapeBuilder::addOutput(const Expression& e) {
   return static_cast<int>(outputs_.size()) - 1;
 }
 
+void TapeBuilder::addStore(int target, const Expression& e) {
+  if (target < 0 || target >= inputCount_) throw std::logic_error("TapeBuilder: store into a slot that is not an input");
+  keepAlive_.push_back(e);
+  const int source = slotOf(e);
+  stores_.push_back({static_cast<int>(instructions_.size()), source, target});
+}
+
 Tape TapeBuilder::build() {
   Tape t;
   t.inputCount_ = inputCount_;
@@ -99,6 +106,10 @@ Tape TapeBuilder::build() {
     i.c = arity > 2 ? fix(i.c) : 0;
   }
   for (int s : outputs_) t.outputs_.push_back(fix(s));
+  for (Tape::Store s : stores_) {
+    s.source = fix(s.source);
+    t.stores_.push_back(s);
+  }
   return t;
 }
 

@@ -7,6 +7,13 @@
 // Building a tape numbers values (Cocke's value numbering): two nodes with the same
 // operation on the same slots share one slot, so common subexpressions are computed once
 // across all outputs, whether the graph shared them or not.
+//
+// A tape may also store values into input slots as it runs (TapeBuilder::addStore): later
+// instructions that read that input see the stored value. The explicit elimination of the
+// integrator (engine/solve/ExplicitElimination.h) computes eliminated variables this way,
+// in order, before the residuals that read them. A store must come before every
+// instruction that reads its slot (the builder's caller guarantees it), since value
+// numbering would otherwise merge a read before the store with one after it.
 
 #include <cstdint>
 #include <functional>
@@ -35,11 +42,23 @@ class Tape {
 
   /// Sizes `work` and writes the constants; inputs are left for the caller.
   void initializeWork(std::vector<double>& work) const;
-  /// Runs every instruction; outputs are then at work[outputs()[k]].
+  /// Runs every instruction (and store); outputs are then at work[outputs()[k]].
   void evaluate(double* work) const {
     double* out = work + firstInstructionSlot_;
-    for (const TapeInstruction& i : instructions_) *out++ = applyOperation(i.operation, work[i.a], work[i.b], work[i.c]);
+    if (stores_.empty()) {
+      for (const TapeInstruction& i : instructions_) *out++ = applyOperation(i.operation, work[i.a], work[i.b], work[i.c]);
+      return;
+    }
+    const TapeInstruction* next = instructions_.data();
+    for (const Store& s : stores_) {
+      for (const TapeInstruction* end = instructions_.data() + s.afterInstructions; next < end; ++next)
+        *out++ = applyOperation(next->operation, work[next->a], work[next->b], work[next->c]);
+      work[s.target] = work[s.source];
+    }
+    for (const TapeInstruction* end = instructions_.data() + instructions_.size(); next < end; ++next)
+      *out++ = applyOperation(next->operation, work[next->a], work[next->b], work[next->c]);
   }
+  int storeCount() const { return static_cast<int>(stores_.size()); }
   /// Copies the outputs into `values` (size outputs().size()).
   void gatherOutputs(const double* work, double* values) const {
     for (std::size_t k = 0; k < outputs_.size(); ++k) values[k] = work[outputs_[k]];
@@ -52,6 +71,11 @@ class Tape {
   std::vector<double> constants_;
   std::vector<TapeInstruction> instructions_;
   std::vector<int> outputs_;
+  // work[target] = work[source] once the first afterInstructions instructions have run
+  struct Store {
+    int afterInstructions, source, target;
+  };
+  std::vector<Store> stores_;
 };
 
 /// Maps a leaf (Variable, Parameter, Time) to its input slot.
@@ -62,6 +86,8 @@ class TapeBuilder {
   TapeBuilder(int inputCount, InputSlot inputSlot);
   /// Adds an output; returns its index among the outputs.
   int addOutput(const Expression& e);
+  /// Computes e and writes it into input slot `target` at that point of the tape.
+  void addStore(int target, const Expression& e);
   Tape build();
 
  private:
@@ -79,6 +105,7 @@ class TapeBuilder {
   std::unordered_map<const ExpressionNode*, int> memo_;
   std::vector<Expression> keepAlive_;
   std::vector<int> outputs_;
+  std::vector<Tape::Store> stores_;  // source slots provisional until build()
 };
 
 }  // namespace acausim

@@ -114,6 +114,9 @@ bool simplify(Operation op, const std::vector<Expression>& a, Expression& out) {
       break;
     case Operation::IfThenElse:
       if (a[1].sameNodeAs(a[2])) { out = a[1]; return true; }
+      // equal constant branches (the derivative of a switched law in a variable that
+      // appears in neither branch: if c then 0 else 0)
+      if (a[1].isConstant() && a[2].isConstant() && a[1].constantValue() == a[2].constantValue()) { out = a[1]; return true; }
       break;
     case Operation::NoEvent:
       if (a[0].isConstant() || a[0].operation() == Operation::NoEvent) { out = a[0]; return true; }

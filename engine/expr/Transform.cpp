@@ -98,4 +98,17 @@ bool containsLeaf(const Expression& e, Operation kind) {
   return false;
 }
 
+bool isRunConstant(const Expression& e) {
+  std::unordered_set<const ExpressionNode*> seen;
+  std::vector<const ExpressionNode*> stack{e.get()};
+  while (!stack.empty()) {
+    const ExpressionNode* n = stack.back();
+    stack.pop_back();
+    if (!seen.insert(n).second) continue;
+    if (n->arguments.empty() && n->operation != Operation::Constant && n->operation != Operation::Parameter) return false;
+    for (const auto& a : n->arguments) stack.push_back(a.get());
+  }
+  return true;
+}
+
 }  // namespace acausim

@@ -38,5 +38,8 @@ double evaluate(const Expression& e, const LeafValue& leafValue);
 std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind);
 /// True if the expression contains a leaf of that kind.
 bool containsLeaf(const Expression& e, Operation kind);
+/// True if no leaf of the expression can change during a simulation: constants and
+/// parameters only (no variables, time, discrete or event inputs).
+bool isRunConstant(const Expression& e);
 
 }  // namespace acausim

@@ -47,6 +47,8 @@ std::string summaryJson(const RunSummary& s) {
                  {"linear_solver_setups", st.linearSolverSetups},
                  {"state_reselections", st.stateReselections},
                  {"restarts", st.restarts},
+                 {"eliminated_unknowns", st.eliminatedUnknowns},
+                 {"elimination_fallbacks", st.eliminationFallbacks},
                  {"events", st.events},
                  {"initialization_iterations", st.initializationIterations},
                  {"integrator_unknowns", st.integratorUnknowns},

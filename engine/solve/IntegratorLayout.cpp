@@ -23,15 +23,6 @@ structure::JacobianEntry entryLookup(const CompiledModel& model, const std::vect
   };
 }
 
-// True if the expression has no leaf that can change during a run (variables, time, event
-// inputs); parameters and constants only.
-bool dependsOnParametersOnly(const Expression& e) {
-  for (Operation kind : {Operation::Variable, Operation::Time, Operation::Discrete, Operation::PreVariable,
-                         Operation::PreDiscrete, Operation::Mode, Operation::SampleFlag, Operation::Initial})
-    if (containsLeaf(e, kind)) return false;
-  return true;
-}
-
 // True if the level's chosen square submatrix has the same determinant at every point of a
 // run: it can be permuted to triangular form (its block lower triangular decomposition has
 // only 1x1 blocks, so its perfect matching is unique and the determinant is the product of
@@ -60,7 +51,7 @@ bool hasConstantDeterminant(const CompiledModel& model, const structure::DummyLe
     const int column = matching.equationToVariable[row];
     if (column < 0) return false;
     const Expression* value = entry(level.equations[row], level.chosen[column]);
-    if (!value || !dependsOnParametersOnly(*value)) return false;
+    if (!value || !isRunConstant(*value)) return false;
   }
   return true;
 }
@@ -117,6 +108,8 @@ IntegratorLayout makeIntegratorLayout(const CompiledModel& model, structure::Dum
   }
   layout.size = static_cast<int>(layout.unknownVariable.size());
   layout.modelEquations = static_cast<int>(model.system.equations.size());
+  layout.rowEquation.resize(layout.modelEquations);
+  for (int e = 0; e < layout.modelEquations; ++e) layout.rowEquation[e] = e;
   const int equations = layout.modelEquations + static_cast<int>(layout.orderReductions.size());
   if (layout.size != equations || selection.singular) {
     std::ostringstream m;

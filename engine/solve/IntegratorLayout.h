@@ -27,6 +27,9 @@ struct IntegratorLayout {
   std::vector<std::pair<int, int>> orderReductions;
   std::vector<std::pair<int, int>> orderReductionPositions;  // CSC positions of (row, first), (row, second)
   int modelEquations = 0;
+  // The model equation of each of the first modelEquations rows (the identity here; the
+  // kept equations after an explicit elimination, engine/solve/ExplicitElimination.h).
+  std::vector<int> rowEquation;
   // CSC pattern of dF/dy + cj*dF/dy' (rows sorted within each column)
   std::vector<int> columnStart;          // size + 1
   std::vector<int> rowIndex;             // nonzeros

@@ -17,6 +17,7 @@
 #include "engine/model/ModelError.h"
 #include "engine/solve/Initialization.h"
 #include "engine/solve/IntegratorLayout.h"
+#include "engine/solve/ExplicitElimination.h"
 #include "engine/solve/KluLinearSolver.h"
 
 namespace acausim {
@@ -75,7 +76,12 @@ struct Simulation::Impl {
   // scratch: one work array per tape
   std::vector<double> residualWork, jacobianWork, outputWork;
   std::vector<double> jacobianValues, outputValues, fdResidual, fdBase, fdY, fdYp;
-  IntegratorLayout layout;
+  // The state selection's layout of the whole augmented system (fullLayout) and what the
+  // integrator sees (layout): the same, or the reduced system of an explicit elimination.
+  IntegratorLayout fullLayout, layout;
+  ExplicitElimination elimination;
+  bool eliminationEnabled = true;  // cleared for the rest of a run after a fallback
+  std::vector<double> eliminationWork, fullMatrixValues, reducedMatrixValues;
   std::vector<std::vector<int>> colours;
 
   // SUNDIALS objects of the current integrator session
@@ -121,12 +127,43 @@ struct Simulation::Impl {
 
   void setCommonInputs(std::vector<double>& w, double t) const { model->loadParametersAndTime(w, parameters, t); }
 
-  void scatter(std::vector<double>& w, double t, const double* yy, const double* yyp) const {
+  // Writes the integrator's unknowns (and the derivatives read from y') into a work array.
+  void scatterUnknowns(std::vector<double>& w, double t, const double* yy, const double* yyp) const {
     for (int i = 0; i < layout.size; ++i) {
       w[layout.unknownVariable[i]] = yy[i];
       if (layout.unknownDerivative[i] >= 0) w[layout.unknownDerivative[i]] = yyp[i];
     }
     w[model->timeSlot()] = t;
+  }
+
+  // All variable values at the integrator's point into a work array of any of the model's
+  // tapes: the unknowns, and the eliminated variables computed from them.
+  void scatter(std::vector<double>& w, double t, const double* yy, const double* yyp) {
+    if (!elimination.active()) {
+      scatterUnknowns(w, t, yy, yyp);
+      return;
+    }
+    scatterUnknowns(eliminationWork, t, yy, yyp);
+    elimination.tape().evaluate(eliminationWork.data());
+    copyVariables(eliminationWork, w);
+    w[model->timeSlot()] = t;
+  }
+
+  // A new state selection: its layout and, if enabled, the explicit elimination on it.
+  void setLayout(IntegratorLayout full) {
+    fullLayout = std::move(full);
+    elimination = options.explicitElimination && eliminationEnabled ? eliminateExplicitUnknowns(*model, fullLayout, parameters)
+                                                                     : ExplicitElimination{};
+    if (elimination.active()) {
+      layout = elimination.reduced();
+      elimination.tape().initializeWork(eliminationWork);
+      setCommonInputs(eliminationWork, 0.0);
+      model->loadDiscreteState(eliminationWork, discrete);
+      copyVariables(residualWork, eliminationWork);
+    } else {
+      layout = fullLayout;
+      eliminationWork.clear();
+    }
   }
 
   // Copies all augmented variable values from one work array to another (same input layout).
@@ -135,24 +172,54 @@ struct Simulation::Impl {
   }
 
   int residual(double t, const double* yy, const double* yyp, double* r) {
-    scatter(residualWork, t, yy, yyp);
-    model->residualTape.evaluate(residualWork.data());
-    model->residualTape.gatherOutputs(residualWork.data(), r);
+    const Tape& tape = elimination.active() ? elimination.tape() : model->residualTape;
+    std::vector<double>& work = elimination.active() ? eliminationWork : residualWork;
+    scatterUnknowns(work, t, yy, yyp);
+    tape.evaluate(work.data());
+    tape.gatherOutputs(work.data(), r);
     for (std::size_t k = 0; k < layout.orderReductions.size(); ++k)
       r[layout.modelEquations + k] = yyp[layout.orderReductions[k].first] - yy[layout.orderReductions[k].second];
+    // nonFiniteEquation: the model equation whose residual (or eliminated variable) is not
+    // a number; -1 for an order-reduction row.
     for (int e = 0; e < layout.size; ++e)
       if (!std::isfinite(r[e])) {
-        nonFiniteEquation = e;
+        nonFiniteEquation = e < layout.modelEquations ? layout.rowEquation[e] : -1;
         nonFiniteTime = t;
         return 1;  // recoverable: IDA retries with a smaller step
       }
+    if (elimination.active()) {
+      const std::vector<int>& eliminated = elimination.variables();
+      for (std::size_t k = 0; k < eliminated.size(); ++k)
+        if (!std::isfinite(work[eliminated[k]])) {
+          nonFiniteEquation = elimination.equations()[k];
+          nonFiniteTime = t;
+          return 1;
+        }
+    }
     return 0;
+  }
+
+  // dF/dy + cj dF/dy' of the full layout, in its CSC order.
+  void fullIterationMatrix(double cj, std::vector<double>& data) const {
+    data.assign(fullLayout.rowIndex.size(), 0.0);
+    for (std::size_t k = 0; k < jacobianValues.size(); ++k)
+      data[fullLayout.entryPosition[k]] += fullLayout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
+    for (const auto& [first, second] : fullLayout.orderReductionPositions) {
+      data[first] += cj;
+      data[second] += -1.0;
+    }
   }
 
   void symbolicJacobian(double t, double cj, const double* yy, const double* yyp, SUNMatrix J) {
     scatter(jacobianWork, t, yy, yyp);
     model->jacobianTape.evaluate(jacobianWork.data());
     model->jacobianTape.gatherOutputs(jacobianWork.data(), jacobianValues.data());
+    fullIterationMatrix(cj, fullMatrixValues);
+    const std::vector<double>* values = &fullMatrixValues;
+    if (elimination.active()) {
+      elimination.reduceMatrix(fullMatrixValues, reducedMatrixValues);
+      values = &reducedMatrixValues;
+    }
     if (options.linearSolver == LinearSolverKind::Klu) {
       sunindextype* starts = SUNSparseMatrix_IndexPointers(J);
       sunindextype* rows = SUNSparseMatrix_IndexValues(J);
@@ -160,25 +227,12 @@ struct Simulation::Impl {
       for (int c = 0; c <= layout.size; ++c) starts[c] = layout.columnStart[c];
       for (int k = 0; k < layout.nonzeros(); ++k) {
         rows[k] = layout.rowIndex[k];
-        data[k] = 0.0;
-      }
-      for (std::size_t k = 0; k < jacobianValues.size(); ++k)
-        data[layout.entryPosition[k]] += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
-      for (const auto& [first, second] : layout.orderReductionPositions) {
-        data[first] += cj;
-        data[second] += -1.0;
+        data[k] = (*values)[k];
       }
     } else {
       SUNMatZero(J);
-      for (std::size_t k = 0; k < jacobianValues.size(); ++k) {
-        const int p = layout.entryPosition[k];
-        const int column = static_cast<int>(std::upper_bound(layout.columnStart.begin(), layout.columnStart.end(), p) - layout.columnStart.begin()) - 1;
-        SM_ELEMENT_D(J, layout.rowIndex[p], column) += layout.entryThroughDerivative[k] ? cj * jacobianValues[k] : jacobianValues[k];
-      }
-      for (std::size_t k = 0; k < layout.orderReductions.size(); ++k) {
-        SM_ELEMENT_D(J, layout.modelEquations + k, layout.orderReductions[k].first) += cj;
-        SM_ELEMENT_D(J, layout.modelEquations + k, layout.orderReductions[k].second) += -1.0;
-      }
+      for (int c = 0; c < layout.size; ++c)
+        for (int p = layout.columnStart[c]; p < layout.columnStart[c + 1]; ++p) SM_ELEMENT_D(J, layout.rowIndex[p], c) = (*values)[p];
     }
   }
 
@@ -277,6 +331,7 @@ struct Simulation::Impl {
   // Starts an integrator session at time t from the augmented values in residualWork.
   void startIntegrator(double t) {
     freeIntegrator();
+    if (elimination.active()) copyVariables(residualWork, eliminationWork);
     const int n = layout.size;
     check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
     y = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
@@ -368,7 +423,6 @@ struct Simulation::Impl {
     IDAGetLastStep(ida, &hLast);
     m << "the integrator failed at t = " << t << " (" << (reason.empty() ? flagName(flag) : reason)
       << "), last step size " << hLast << ", attempted step " << h << ".";
-    if (nonFiniteEquation >= layout.modelEquations) nonFiniteEquation = -1;
     if (nonFiniteEquation >= 0) {
       const FlatEquation& e = model->system.equations[nonFiniteEquation];
       m << "\nThe residual of an equation in '" << (e.component.empty() ? "(model)" : e.component)
@@ -384,7 +438,7 @@ struct Simulation::Impl {
     for (int e = 1; e < layout.size; ++e)
       if (!(std::fabs(r[e]) <= std::fabs(r[worst]))) worst = e;
     if (layout.size > 0 && worst < layout.modelEquations) {
-      const FlatEquation& e = model->system.equations[worst];
+      const FlatEquation& e = model->system.equations[layout.rowEquation[worst]];
       m << "\nLargest residual " << r[worst] << " in '" << (e.component.empty() ? "(model)" : e.component) << "': " << e.description;
     }
     N_Vector errors = N_VClone(y), weights = N_VClone(y);
@@ -418,7 +472,9 @@ struct Simulation::Impl {
   std::vector<double> eventTimes;    // recent event times, for the chattering guard
 
   std::vector<std::vector<double>*> workArrays() {
-    return {&residualWork, &jacobianWork, &outputWork, &crossingWork, &conditionWork, &actionWork};
+    std::vector<std::vector<double>*> all{&residualWork, &jacobianWork, &outputWork, &crossingWork, &conditionWork, &actionWork};
+    if (!eliminationWork.empty()) all.push_back(&eliminationWork);
+    return all;
   }
   void loadDiscreteEverywhere() {
     for (auto* w : workArrays()) model->loadDiscreteState(*w, discrete);
@@ -502,7 +558,7 @@ struct Simulation::Impl {
     if (!force && --stepsUntilSelectionCheck > 0) return false;
     jacobianAtCurrentPoint(t);
     if (!force) {
-      const std::vector<double> quality = stateSelectionQuality(*model, layout, jacobianValues);
+      const std::vector<double> quality = stateSelectionQuality(*model, fullLayout, jacobianValues);
       double worst = 1.0;
       for (double q : quality)
         if (q < worst) worst = q;  // NaN (no information) is ignored
@@ -511,13 +567,13 @@ struct Simulation::Impl {
     }
     stepsUntilSelectionCheck = 1;
     structure::DummySelection fresh = selectStates(*model, jacobianValues);
-    if (fresh.isDifferential == layout.selection.isDifferential) return false;
+    if (fresh.isDifferential == fullLayout.selection.isDifferential) return false;
     if (ida) {
       SolverStatistics sofar;
       harvestStatistics(sofar);
       accumulated = sofar;
     }
-    layout = makeIntegratorLayout(*model, std::move(fresh));
+    setLayout(makeIntegratorLayout(*model, std::move(fresh)));
     report.reselections.push_back({t, stateNames(*model, layout)});
     ++accumulated.stateReselections;
     return true;
@@ -721,6 +777,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     throw ParameterError("simulation options: need end time >= start time, and positive output interval and tolerances");
   s.options = options;
   s.accumulated = {};
+  s.eliminationEnabled = true;
   s.report = SimulationReport{};
   SimulationReport& report = s.report;
   sink.begin(model.outputs);
@@ -754,9 +811,9 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   std::copy(init.values.begin(), init.values.end(), s.residualWork.begin());
   s.loadDiscreteEverywhere();
   s.jacobianAtCurrentPoint(options.startTime);
-  s.layout = makeIntegratorLayout(model, selectStates(model, s.jacobianValues));
+  s.setLayout(makeIntegratorLayout(model, selectStates(model, s.jacobianValues)));
   report.initialStates = stateNames(model, s.layout);
-  s.checkSelection = options.dynamicStateSelection && !s.layout.selection.levels.empty();
+  s.checkSelection = options.dynamicStateSelection && !s.fullLayout.selection.levels.empty();
   s.initializeClocks(options.startTime);
 
   double t = options.startTime;
@@ -804,6 +861,17 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
         s.scatter(s.residualWork, t, N_VGetArrayPointer(s.scratchY), N_VGetArrayPointer(s.scratchYp));
       }
       ++s.accumulated.restarts;
+      // The reduced system of an explicit elimination is the full one with the eliminated
+      // equations solved exactly, so Newton's iteration on it is the same in exact
+      // arithmetic but not in its path: on models with many kinks (min/max force laws,
+      // locks) the reduced corrector can fail where the full one, which lets the eliminated
+      // unknowns lag, recovers. After a repeated failure the run continues on the full
+      // system (counted as elimination_fallbacks).
+      if (s.elimination.active()) {
+        s.eliminationEnabled = false;
+        ++s.accumulated.eliminationFallbacks;
+        s.setLayout(s.fullLayout);
+      }
       if (s.checkSelection) s.reselectIfBetter(t, true);
       s.nonFiniteEquation = -1;
       s.restartIntegrator(t);
@@ -841,7 +909,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
       s.updateStopTime(t);
       continue;
     }
-    if (s.checkSelection && s.layout.needsSelectionMonitoring()) {
+    if (s.checkSelection && s.fullLayout.needsSelectionMonitoring()) {
       s.scatter(s.residualWork, t, N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.yp));
       if (s.reselectIfBetter(t, false)) s.restartIntegrator(t);
     }
@@ -851,6 +919,7 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
   report.statistics.initializationIterations = init.iterations;
   report.statistics.jacobianNonzeros = s.layout.nonzeros();
   report.statistics.integratorUnknowns = s.layout.size;
+  report.statistics.eliminatedUnknowns = static_cast<int>(s.elimination.variables().size());
   report.statistics.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   report.endTime = s.terminated ? s.terminationTime : t;
   return report;

@@ -36,6 +36,9 @@ struct SimulationOptions {
   double maxStepSize = 0.0;     // s; 0 = no limit
   long maxSteps = 50'000'000;   // integrator steps over the whole run
   bool dynamicStateSelection = true;
+  /// Take explicitly solvable algebraic unknowns out of the integrator
+  /// (engine/solve/ExplicitElimination.h); off integrates every unknown.
+  bool explicitElimination = true;
   /// Step exactly onto every output instant (accurate algebraic outputs); if false, output
   /// rows are interpolated between the integrator's own steps (fewer steps).
   bool stopAtOutputTimes = true;
@@ -55,6 +58,8 @@ struct SolverStatistics {
   int stateReselections = 0;
   int events = 0;                    // event instants handled (the initial one included)
   int restarts = 0;                  // integrator restarts after repeated convergence/error-test failures
+  int eliminatedUnknowns = 0;        // unknowns the explicit elimination took out of the integrator (last selection)
+  int eliminationFallbacks = 0;      // restarts that gave up the explicit elimination for the rest of the run
   int initializationIterations = 0;
   int jacobianNonzeros = 0;          // of the integrator's iteration matrix
   int integratorUnknowns = 0;

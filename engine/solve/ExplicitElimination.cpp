@@ -1,0 +1,298 @@
+#include "engine/solve/ExplicitElimination.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <tuple>
+#include <stdexcept>
+
+#include "engine/expr/Transform.h"
+
+namespace acausim {
+
+namespace {
+
+struct Entry {
+  int column;    // full integrator unknown
+  int position;  // in the full CSC values
+};
+
+double valueAt(const Expression& e, const std::vector<double>& parameters) {
+  return evaluate(e, [&](const ExpressionNode& leaf) -> double {
+    if (leaf.operation == Operation::Parameter) return parameters.at(static_cast<std::size_t>(leaf.index));
+    throw std::logic_error("explicit elimination: a run-constant coefficient with a non-parameter leaf");
+  });
+}
+
+std::vector<int> sortedUnion(std::vector<int> values) {
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  return values;
+}
+
+}  // namespace
+
+ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
+                                              const std::vector<double>& parameters) {
+  ExplicitElimination result;
+  const int n = full.size;
+  const int modelRows = full.modelEquations;
+  const long long variableCount = model.variableCount();
+
+  // Row-wise view of the full iteration matrix's pattern.
+  std::vector<std::vector<Entry>> rows(static_cast<std::size_t>(n));
+  for (int c = 0; c < n; ++c)
+    for (int p = full.columnStart[c]; p < full.columnStart[c + 1]; ++p) rows[full.rowIndex[p]].push_back({c, p});
+
+  // Forward sweep: an equation whose algebraic unknowns are all known but one can give that
+  // one, if its coefficient is constant and nonzero.
+  auto algebraic = [&](int c) { return !full.unknownIsDifferential[c]; };
+  std::vector<int> unknownCount(static_cast<std::size_t>(n), 0);
+  std::vector<std::vector<int>> rowsOfColumn(static_cast<std::size_t>(n));
+  for (int r = 0; r < modelRows; ++r)
+    for (const Entry& e : rows[r])
+      if (algebraic(e.column)) {
+        ++unknownCount[r];
+        rowsOfColumn[e.column].push_back(r);
+      }
+  std::vector<char> known(static_cast<std::size_t>(n), 0), used(static_cast<std::size_t>(n), 0);
+  // Equations that read y' (directly, or through an unknown eliminated from y') give values
+  // only as accurate as IDA's y', which its error test does not control; when a variable can
+  // come from either kind (a contact force from its force law or from Newton's law m a = f),
+  // the equation of states alone is taken first, and the other one stays a residual.
+  std::vector<char> readsDerivative(static_cast<std::size_t>(modelRows), 0), fromDerivative(static_cast<std::size_t>(n), 0);
+  for (std::size_t k = 0; k < model.jacobian.size(); ++k)
+    if (full.entryThroughDerivative[k]) readsDerivative[model.jacobian[k].equation] = 1;
+  std::vector<char> rowReadsDerivative(static_cast<std::size_t>(n), 0);
+  for (int r = 0; r < modelRows; ++r) rowReadsDerivative[r] = readsDerivative[full.rowEquation[r]];
+  std::vector<int> eliminatedColumn, eliminatedRow, pivot;
+  // Ready equations by priority: those of states alone before those reading y', then an
+  // equation declared by the component that owns its variable (a force law before the
+  // Newton equation of the body it acts on), then first come first served.
+  struct Ready {
+    int derived, foreign;
+    long order;
+    int row;
+    bool operator<(const Ready& o) const { return std::tie(derived, foreign, order) > std::tie(o.derived, o.foreign, o.order); }
+  };
+  std::priority_queue<Ready> ready;
+  long arrivals = 0;
+  auto enqueue = [&](int r) {
+    bool derived = rowReadsDerivative[r];
+    int last = -1;
+    for (const Entry& e : rows[r]) {
+      if (known[e.column] && fromDerivative[e.column]) derived = true;
+      if (algebraic(e.column) && !known[e.column]) last = e.column;
+    }
+    const bool foreign = last >= 0 && model.system.variables[full.unknownVariable[last]].component != model.system.equations[full.rowEquation[r]].component;
+    ready.push({derived ? 1 : 0, foreign ? 1 : 0, arrivals++, r});
+  };
+  for (int r = 0; r < modelRows; ++r)
+    if (unknownCount[r] == 1) enqueue(r);
+  while (!ready.empty()) {
+    const int r = ready.top().row;
+    ready.pop();
+    if (used[r] || unknownCount[r] != 1) continue;
+    int column = -1, position = -1;
+    bool derived = rowReadsDerivative[r];
+    for (const Entry& e : rows[r]) {
+      if (algebraic(e.column) && !known[e.column]) {
+        column = e.column;
+        position = e.position;
+      } else if (known[e.column] && fromDerivative[e.column]) {
+        derived = true;
+      }
+    }
+    if (column < 0) continue;
+    const int equation = full.rowEquation[r];
+    const int variable = full.unknownVariable[column];
+    const auto found = model.jacobianEntryIndex.find(static_cast<long long>(equation) * variableCount + variable);
+    if (found == model.jacobianEntryIndex.end()) continue;
+    const Expression& coefficient = model.jacobian[found->second].value;
+    if (!isRunConstant(coefficient)) continue;
+    const double a = valueAt(coefficient, parameters);
+    if (!(std::isfinite(a) && a != 0.0)) continue;
+    used[r] = 1;
+    known[column] = 1;
+    fromDerivative[column] = derived ? 1 : 0;
+    eliminatedColumn.push_back(column);
+    eliminatedRow.push_back(r);
+    pivot.push_back(position);
+    result.variables_.push_back(variable);
+    result.equations_.push_back(equation);
+    for (int other : rowsOfColumn[column])
+      if (--unknownCount[other] == 1 && !used[other]) enqueue(other);
+  }
+  if (eliminatedColumn.empty()) return result;
+
+  // The reduced layout: kept unknowns (columns) and rows, in their original order.
+  std::vector<int> reducedColumn(static_cast<std::size_t>(n), -1), reducedRow(static_cast<std::size_t>(n), -1);
+  std::vector<int> eliminatedIndex(static_cast<std::size_t>(n), -1);
+  for (std::size_t k = 0; k < eliminatedColumn.size(); ++k) eliminatedIndex[eliminatedColumn[k]] = static_cast<int>(k);
+  IntegratorLayout& reduced = result.reduced_;
+  reduced.selection = full.selection;
+  reduced.levelIsConstant = full.levelIsConstant;
+  for (int c = 0; c < n; ++c) {
+    if (known[c]) continue;
+    reducedColumn[c] = static_cast<int>(reduced.unknownVariable.size());
+    reduced.unknownVariable.push_back(full.unknownVariable[c]);
+    reduced.unknownDerivative.push_back(full.unknownDerivative[c]);
+    reduced.unknownIsDifferential.push_back(full.unknownIsDifferential[c]);
+  }
+  reduced.size = static_cast<int>(reduced.unknownVariable.size());
+  std::vector<int> keptRows;
+  for (int r = 0; r < modelRows; ++r)
+    if (!used[r]) {
+      reducedRow[r] = static_cast<int>(keptRows.size());
+      keptRows.push_back(r);
+      reduced.rowEquation.push_back(full.rowEquation[r]);
+    }
+  reduced.modelEquations = static_cast<int>(keptRows.size());
+  for (std::size_t k = 0; k < full.orderReductions.size(); ++k) {
+    const int r = modelRows + static_cast<int>(k);
+    reducedRow[r] = static_cast<int>(keptRows.size());
+    keptRows.push_back(r);
+    reduced.orderReductions.push_back({reducedColumn[full.orderReductions[k].first], reducedColumn[full.orderReductions[k].second]});
+  }
+  if (static_cast<int>(keptRows.size()) != reduced.size)
+    throw std::logic_error("explicit elimination: the reduced system is not square");
+
+  // Patterns of X = J_EE^-1 J_ER, row by row in elimination order.
+  const int eliminated = static_cast<int>(eliminatedColumn.size());
+  std::vector<std::vector<int>> xPattern(static_cast<std::size_t>(eliminated));
+  result.xStart.push_back(0);
+  result.directStart.push_back(0);
+  result.couplingStart.push_back(0);
+  for (int k = 0; k < eliminated; ++k) {
+    std::vector<int> columns;
+    for (const Entry& e : rows[eliminatedRow[k]]) {
+      if (e.column == eliminatedColumn[k]) continue;
+      if (reducedColumn[e.column] >= 0) {
+        columns.push_back(reducedColumn[e.column]);
+        result.directPosition.push_back(e.position);
+        result.directColumn.push_back(reducedColumn[e.column]);
+      } else {
+        const int j = eliminatedIndex[e.column];
+        if (j < 0 || j >= k) throw std::logic_error("explicit elimination: an equation reads an unknown computed after it");
+        columns.insert(columns.end(), xPattern[j].begin(), xPattern[j].end());
+        result.couplingPosition.push_back(e.position);
+        result.couplingIndex.push_back(j);
+      }
+    }
+    xPattern[k] = sortedUnion(std::move(columns));
+    result.xColumns.insert(result.xColumns.end(), xPattern[k].begin(), xPattern[k].end());
+    result.xStart.push_back(static_cast<int>(result.xColumns.size()));
+    result.directStart.push_back(static_cast<int>(result.directPosition.size()));
+    result.couplingStart.push_back(static_cast<int>(result.couplingPosition.size()));
+    result.pivotPosition.push_back(pivot[k]);
+  }
+
+  // Reduced rows: J_RR - J_RE X.
+  std::vector<std::vector<int>> rowPattern(keptRows.size());
+  result.rowDirectStart.push_back(0);
+  result.rowCouplingStart.push_back(0);
+  for (std::size_t i = 0; i < keptRows.size(); ++i) {
+    std::vector<int> columns;
+    for (const Entry& e : rows[keptRows[i]]) {
+      if (reducedColumn[e.column] >= 0) {
+        columns.push_back(reducedColumn[e.column]);
+        result.rowDirectPosition.push_back(e.position);
+        result.rowDirectTarget.push_back(reducedColumn[e.column]);
+      } else {
+        const int j = eliminatedIndex[e.column];
+        columns.insert(columns.end(), xPattern[j].begin(), xPattern[j].end());
+        result.rowCouplingPosition.push_back(e.position);
+        result.rowCouplingIndex.push_back(j);
+      }
+    }
+    rowPattern[i] = sortedUnion(std::move(columns));
+    result.rowDirectStart.push_back(static_cast<int>(result.rowDirectPosition.size()));
+    result.rowCouplingStart.push_back(static_cast<int>(result.rowCouplingPosition.size()));
+  }
+  // CSC of the reduced matrix (rows sorted within each column), and for every reduced-row
+  // pattern entry its CSC position.
+  reduced.columnStart.assign(static_cast<std::size_t>(reduced.size) + 1, 0);
+  for (const auto& pattern : rowPattern)
+    for (int c : pattern) ++reduced.columnStart[c + 1];
+  for (int c = 0; c < reduced.size; ++c) reduced.columnStart[c + 1] += reduced.columnStart[c];
+  reduced.rowIndex.assign(static_cast<std::size_t>(reduced.columnStart[reduced.size]), 0);
+  std::vector<int> fill(reduced.columnStart.begin(), reduced.columnStart.end() - 1);
+  result.rowTargetStart.push_back(0);
+  for (std::size_t i = 0; i < rowPattern.size(); ++i) {
+    for (int c : rowPattern[i]) {
+      result.rowTargetColumn.push_back(c);
+      result.rowTargetPosition.push_back(fill[c]);
+      reduced.rowIndex[fill[c]++] = static_cast<int>(i);
+    }
+    result.rowTargetStart.push_back(static_cast<int>(result.rowTargetColumn.size()));
+  }
+  auto position = [&](int column, int row) {
+    const auto begin = reduced.rowIndex.begin() + reduced.columnStart[column];
+    const auto end = reduced.rowIndex.begin() + reduced.columnStart[column + 1];
+    return static_cast<int>(std::lower_bound(begin, end, row) - reduced.rowIndex.begin());
+  };
+  for (std::size_t k = 0; k < reduced.orderReductions.size(); ++k) {
+    const int row = reduced.modelEquations + static_cast<int>(k);
+    reduced.orderReductionPositions.push_back({position(reduced.orderReductions[k].first, row), position(reduced.orderReductions[k].second, row)});
+  }
+
+  // The tape: v = -(F with v := 0) / a for each eliminated v in order, then the kept
+  // residuals. Leaves of eliminated variables read their slots after the stores; a store
+  // expression that read a variable stored later (possible only through a leaf whose
+  // derivative cancelled to zero, so that it is missing from the pattern) would break the
+  // tape's order, and then nothing is eliminated.
+  const CompiledModel& m = model;
+  TapeBuilder builder(model.inputCount(), [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); });
+  std::vector<int> order(static_cast<std::size_t>(variableCount), -1);
+  for (int k = 0; k < eliminated; ++k) order[result.variables_[k]] = k;
+  for (int k = 0; k < eliminated; ++k) {
+    const int variable = result.variables_[k];
+    const Expression& residual = model.system.equations[result.equations_[k]].residual;
+    const auto found = model.jacobianEntryIndex.find(static_cast<long long>(result.equations_[k]) * variableCount + variable);
+    const Expression& coefficient = model.jacobian[found->second].value;
+    const Expression rest = substitute(residual, [variable](const Expression& leaf) -> std::optional<Expression> {
+      if (leaf.operation() == Operation::Variable && leaf.index() == variable) return constant(0.0);
+      return std::nullopt;
+    });
+    for (std::int64_t v : collectLeaves(rest, Operation::Variable))
+      if (order[v] >= k) return ExplicitElimination{};
+    builder.addStore(variable, -rest / coefficient);
+  }
+  for (int r : keptRows)
+    if (r < modelRows) builder.addOutput(model.system.equations[full.rowEquation[r]].residual);
+  result.tape_ = builder.build();
+
+  result.xValues.assign(result.xColumns.size(), 0.0);
+  result.accumulator.assign(static_cast<std::size_t>(reduced.size), 0.0);
+  return result;
+}
+
+void ExplicitElimination::reduceMatrix(const std::vector<double>& full, std::vector<double>& values) const {
+  std::vector<double>& acc = accumulator;
+  const int eliminated = static_cast<int>(variables_.size());
+  for (int k = 0; k < eliminated; ++k) {
+    for (int t = xStart[k]; t < xStart[k + 1]; ++t) acc[xColumns[t]] = 0.0;
+    for (int d = directStart[k]; d < directStart[k + 1]; ++d) acc[directColumn[d]] += full[directPosition[d]];
+    for (int q = couplingStart[k]; q < couplingStart[k + 1]; ++q) {
+      const double factor = full[couplingPosition[q]];
+      const int j = couplingIndex[q];
+      for (int t = xStart[j]; t < xStart[j + 1]; ++t) acc[xColumns[t]] -= factor * xValues[t];
+    }
+    const double a = full[pivotPosition[k]];
+    for (int t = xStart[k]; t < xStart[k + 1]; ++t) xValues[t] = acc[xColumns[t]] / a;
+  }
+  values.assign(reduced_.rowIndex.size(), 0.0);
+  const int rows = static_cast<int>(rowTargetStart.size()) - 1;
+  for (int i = 0; i < rows; ++i) {
+    for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) acc[rowTargetColumn[t]] = 0.0;
+    for (int d = rowDirectStart[i]; d < rowDirectStart[i + 1]; ++d) acc[rowDirectTarget[d]] += full[rowDirectPosition[d]];
+    for (int q = rowCouplingStart[i]; q < rowCouplingStart[i + 1]; ++q) {
+      const double factor = full[rowCouplingPosition[q]];
+      const int j = rowCouplingIndex[q];
+      for (int t = xStart[j]; t < xStart[j + 1]; ++t) acc[xColumns[t]] -= factor * xValues[t];
+    }
+    for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) values[rowTargetPosition[t]] = acc[rowTargetColumn[t]];
+  }
+}
+
+}  // namespace acausim

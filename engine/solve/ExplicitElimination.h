@@ -1,0 +1,89 @@
+#pragma once
+// Explicit elimination: takes out of the integrator every algebraic unknown that one
+// equation gives explicitly, so that IDA iterates only on the rest.
+//
+// After index reduction and state selection the integrator's system F(t, y, y') = 0 holds
+// every variable the components wrote: for a chain of n rods about 29 n unknowns (frame
+// positions and their dummy derivatives, joint forces and torques) of which only the 2 n
+// joint angles and speeds are states. Most of the algebraic unknowns are given by an
+// equation that is affine in them with a constant coefficient (a rigid offset
+// x_b = x_a + cos(phi) r, its derivatives, Newton's law m a = f_a + f_b solved for a force),
+// once the states, their derivatives y' and the unknowns before them are known. This is the
+// causalization that Modelica tools do by BLT sorting and that ModelingToolkit's
+// structural_simplify calls "observed" equations; here it is done per state selection,
+// at run time, because the selection decides which variables are states.
+//
+// The stage finds such (equation, variable) pairs greedily in dependency order (an
+// equation becomes usable when all but one of its algebraic unknowns are known: the
+// forward sweep of a lower-triangular system; Duff & Reid's BLT in the special case of
+// 1x1 blocks) and keeps a pair only if the variable's coefficient a = dF/dv depends on
+// parameters alone and is nonzero at the run's parameters: then F = a v + rest with rest
+// free of v, and v = -rest / a is exact. Everything else stays with IDA (algebraic loops
+// such as a mass matrix, equations nonlinear in their unknown, mode-dependent coefficients).
+//
+// The product:
+//  - `tape`: computes the eliminated variables in order, storing each into its input slot
+//    (Tape stores), then the residuals of the equations that were kept;
+//  - `reduced`: the integrator layout of the kept unknowns and equations (with its CSC
+//    pattern);
+//  - the Schur complement of the iteration matrix: with E the eliminated unknowns and rows,
+//    R the kept ones, the Newton matrix of the reduced system is
+//      J_RR - J_RE J_EE^-1 J_ER,
+//    J_EE lower triangular in elimination order with the constant coefficients on its
+//    diagonal, so J_EE^-1 J_ER is one forward substitution. Newton on the reduced system is
+//    Newton on the full one with the eliminated equations satisfied exactly.
+
+#include <vector>
+
+#include "engine/compile/CompiledModel.h"
+#include "engine/compile/Tape.h"
+#include "engine/solve/IntegratorLayout.h"
+
+namespace acausim {
+
+class ExplicitElimination {
+ public:
+  /// True if some unknown was eliminated; otherwise the full layout should be used as is.
+  bool active() const { return !variables_.empty(); }
+  /// Eliminated variables (augmented indices) and the model equation solving each, in
+  /// evaluation order.
+  const std::vector<int>& variables() const { return variables_; }
+  const std::vector<int>& equations() const { return equations_; }
+  /// The integrator layout after elimination: unknownVariable etc. refer to the kept
+  /// unknowns, rows are the kept model equations (rowEquation) then the order reductions.
+  const IntegratorLayout& reduced() const { return reduced_; }
+  /// Stores the eliminated variables into the work array's variable slots, then yields one
+  /// residual per kept model equation (outputs, in reduced row order).
+  const Tape& tape() const { return tape_; }
+
+  /// The reduced iteration matrix's CSC values (reduced().columnStart / rowIndex) from the
+  /// full one's (values in the full layout's CSC order).
+  void reduceMatrix(const std::vector<double>& full, std::vector<double>& reducedValues) const;
+
+ private:
+  friend ExplicitElimination eliminateExplicitUnknowns(const CompiledModel&, const IntegratorLayout&, const std::vector<double>&);
+  std::vector<int> variables_, equations_;
+  IntegratorLayout reduced_;
+  Tape tape_;
+  // Schur complement program. X = J_EE^-1 J_ER row by row (row k: eliminated unknown k):
+  // xColumns[xStart[k] .. xStart[k+1]) are its reduced columns.
+  std::vector<int> xStart, xColumns;
+  // per eliminated k: full CSC position of its pivot, and of its entries in kept columns
+  // (directStart/directPosition/directColumn) and in earlier eliminated columns
+  // (couplingStart/couplingPosition/couplingIndex).
+  std::vector<int> pivotPosition;
+  std::vector<int> directStart, directPosition, directColumn;
+  std::vector<int> couplingStart, couplingPosition, couplingIndex;
+  // per kept row: the same, with targets in the reduced CSC
+  std::vector<int> rowDirectStart, rowDirectPosition, rowDirectTarget;
+  std::vector<int> rowCouplingStart, rowCouplingPosition, rowCouplingIndex;
+  std::vector<int> rowTargetStart, rowTargetColumn, rowTargetPosition;  // reduced row pattern -> CSC position
+  mutable std::vector<double> xValues, accumulator;
+};
+
+/// Plans the elimination for one state selection. `parameters` are the run's parameter
+/// values (a coefficient that is zero at them is not used as a pivot).
+ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
+                                              const std::vector<double>& parameters);
+
+}  // namespace acausim

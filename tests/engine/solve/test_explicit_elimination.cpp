@@ -1,0 +1,164 @@
+// Explicit elimination (engine/solve/ExplicitElimination.h): what it takes out of the
+// integrator, that the reduced iteration matrix it assembles (the Schur complement) is the
+// Jacobian of the reduced residual, and that a run on the reduced system agrees with a run
+// on the full one.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/solve/ExplicitElimination.h"
+#include "engine/solve/Initialization.h"
+#include "engine/solve/IntegratorLayout.h"
+#include "models/Registry.h"
+#include "tests/TestSupport.h"
+
+using namespace acausim;
+
+namespace {
+
+struct Point {
+  std::shared_ptr<const CompiledModel> model;
+  std::vector<double> parameters, values;
+  IntegratorLayout full;
+};
+
+// A consistent point of a registered model and the layout of its state selection there.
+Point consistentPoint(const std::string& name, const models::StructuralValues& structural = {}) {
+  Point p;
+  const auto* definition = models::findModel(name);
+  p.model = compileModel(*definition->build(models::resolveStructural(*definition, structural)));
+  p.parameters = ParameterValues(p.model).evaluate();
+  p.values = initializeConsistently(*p.model, p.parameters, 0.0).values;
+  const std::vector<double> jacobian = p.model->evaluate(p.model->jacobianTape, p.values, p.parameters, 0.0);
+  p.full = makeIntegratorLayout(*p.model, selectStates(*p.model, jacobian));
+  return p;
+}
+
+// The reduced residual G(y, y') of the elimination at the integrator values (y, y'), all
+// other variables as in `values`.
+std::vector<double> reducedResidual(const Point& p, const ExplicitElimination& e, const std::vector<double>& y,
+                                    const std::vector<double>& yp, std::vector<double>* allValues = nullptr) {
+  const IntegratorLayout& r = e.reduced();
+  std::vector<double> work;
+  e.tape().initializeWork(work);
+  p.model->loadInputs(work, p.values, p.parameters, 0.0);
+  for (int i = 0; i < r.size; ++i) {
+    work[r.unknownVariable[i]] = y[i];
+    if (r.unknownDerivative[i] >= 0) work[r.unknownDerivative[i]] = yp[i];
+  }
+  e.tape().evaluate(work.data());
+  std::vector<double> g(r.size);
+  e.tape().gatherOutputs(work.data(), g.data());
+  for (std::size_t k = 0; k < r.orderReductions.size(); ++k)
+    g[r.modelEquations + k] = yp[r.orderReductions[k].first] - y[r.orderReductions[k].second];
+  if (allValues) allValues->assign(work.begin(), work.begin() + p.model->variableCount());
+  return g;
+}
+
+// dF/dy + cj dF/dy' of the full layout at the given variable values, in its CSC order
+// (the assembly Simulation does for IDA).
+std::vector<double> fullMatrix(const Point& p, const std::vector<double>& values, double cj) {
+  const std::vector<double> entries = p.model->evaluate(p.model->jacobianTape, values, p.parameters, 0.0);
+  std::vector<double> data(p.full.rowIndex.size(), 0.0);
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    data[p.full.entryPosition[k]] += p.full.entryThroughDerivative[k] ? cj * entries[k] : entries[k];
+  for (const auto& [first, second] : p.full.orderReductionPositions) {
+    data[first] += cj;
+    data[second] += -1.0;
+  }
+  return data;
+}
+
+// Largest |assembled - finite difference| / (1 + |finite difference|) over the reduced
+// matrix, at the point's values nudged off any special point, for the given cj.
+double schurComplementError(const Point& p, double cj) {
+  const ExplicitElimination e = eliminateExplicitUnknowns(*p.model, p.full, p.parameters);
+  EXPECT_TRUE(e.active());
+  const IntegratorLayout& r = e.reduced();
+  std::vector<double> y(r.size), yp(r.size, 0.0);
+  for (int i = 0; i < r.size; ++i) {
+    y[i] = p.values[r.unknownVariable[i]] + 1e-3 * std::sin(1.0 + 2.3 * i);
+    const int d = r.unknownIsDifferential[i] ? p.model->structure.variableDerivative[r.unknownVariable[i]] : -1;
+    if (d >= 0) yp[i] = p.values[d] + 1e-3 * std::cos(0.5 + 1.7 * i);
+  }
+  std::vector<double> values;
+  const std::vector<double> base = reducedResidual(p, e, y, yp, &values);
+  std::vector<double> reduced;
+  e.reduceMatrix(fullMatrix(p, values, cj), reduced);
+  std::vector<std::vector<double>> assembled(r.size, std::vector<double>(r.size, 0.0));
+  for (int c = 0; c < r.size; ++c)
+    for (int q = r.columnStart[c]; q < r.columnStart[c + 1]; ++q) assembled[r.rowIndex[q]][c] = reduced[q];
+  double worst = 0;
+  for (int j = 0; j < r.size; ++j) {
+    // central difference along the direction IDA's matrix describes: y_j + h, y'_j + cj h
+    const double h = 1e-6 * std::max(1.0, std::fabs(y[j]));
+    auto yPlus = y, yMinus = y, ypPlus = yp, ypMinus = yp;
+    yPlus[j] += h;
+    yMinus[j] -= h;
+    if (r.unknownIsDifferential[j]) {
+      ypPlus[j] += cj * h;
+      ypMinus[j] -= cj * h;
+    }
+    const auto plus = reducedResidual(p, e, yPlus, ypPlus), minus = reducedResidual(p, e, yMinus, ypMinus);
+    for (int i = 0; i < r.size; ++i) {
+      const double fd = (plus[i] - minus[i]) / (2 * h);
+      worst = std::max(worst, std::fabs(assembled[i][j] - fd) / (1.0 + std::fabs(fd)));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+// The chain's index-reduced DAE has about 29 unknowns per rod; all but the joint angles and
+// speeds are given explicitly once those and their derivatives are known (positions from
+// the rigid offsets, their derivatives, forces from Newton's law down from the free end).
+TEST(ExplicitElimination, ChainReducesToTheJointAnglesAndSpeeds) {
+  const Point p = consistentPoint("chain", {{"n", 4}});
+  const ExplicitElimination e = eliminateExplicitUnknowns(*p.model, p.full, p.parameters);
+  ASSERT_TRUE(e.active());
+  EXPECT_EQ(e.reduced().size, 8);
+  for (int i = 0; i < e.reduced().size; ++i) EXPECT_TRUE(e.reduced().unknownIsDifferential[i]);
+  EXPECT_EQ(static_cast<int>(e.variables().size()), p.full.size - 8);
+  EXPECT_EQ(e.reduced().modelEquations + static_cast<int>(e.reduced().orderReductions.size()), 8);
+}
+
+// The Schur complement J_RR - J_RE J_EE^-1 J_ER against central differences of the reduced
+// residual: agreement to 1e-6 relative (differences of step 1e-6 on residuals of order 1-100
+// carry about 1e-8 of rounding; the rest is the O(h^2) truncation).
+TEST(ExplicitElimination, ReducedMatrixIsTheJacobianOfTheReducedResidual) {
+  for (double cj : {1.0, 250.0}) {
+    EXPECT_LT(schurComplementError(consistentPoint("chain", {{"n", 3}}), cj), 1e-6) << "chain, cj " << cj;
+    EXPECT_LT(schurComplementError(consistentPoint("fourbar"), cj), 1e-6) << "fourbar, cj " << cj;
+    EXPECT_LT(schurComplementError(consistentPoint("pendulum_cartesian"), cj), 1e-6) << "pendulum, cj " << cj;
+  }
+}
+
+// The same chain integrated on the reduced system and on the full one: the joint angles
+// agree to 1e-7 rad over 1 s at rtol = atol = 1e-10 (each run's own error is about 1e-9 at
+// that tolerance; the chain amplifies differences, so the bound is two orders looser), and
+// the reduced run integrates 2n unknowns instead of all of them.
+TEST(ExplicitElimination, ReducedAndFullRunsAgree) {
+  const auto* definition = models::findModel("chain");
+  const auto root = definition->build(models::resolveStructural(*definition, {{"n", 5}}));
+  SimulationOptions o;
+  o.endTime = 1.0;
+  o.outputInterval = 0.05;
+  o.relativeTolerance = o.absoluteTolerance = 1e-10;
+  const auto reduced = test_support::simulate(*root, o);
+  o.explicitElimination = false;
+  const auto full = test_support::simulate(*root, o);
+  EXPECT_EQ(reduced.report.statistics.integratorUnknowns, 10);
+  EXPECT_GT(full.report.statistics.integratorUnknowns, 100);
+  EXPECT_EQ(full.report.statistics.eliminatedUnknowns, 0);
+  EXPECT_EQ(reduced.report.statistics.eliminatedUnknowns + 10, full.report.statistics.integratorUnknowns);
+  for (int i = 1; i <= 5; ++i) {
+    const auto a = reduced.results.series("q" + std::to_string(i)), b = full.results.series("q" + std::to_string(i));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_NEAR(a[k], b[k], 1e-7) << "q" << i << " row " << k;
+  }
+  // an eliminated variable (a joint force) agrees too, to the same relative level
+  const auto fa = reduced.results.series("joint1.frame_b.fy"), fb = full.results.series("joint1.frame_b.fy");
+  for (std::size_t k = 0; k < fa.size(); ++k) ASSERT_NEAR(fa[k], fb[k], 1e-6 * (1.0 + std::fabs(fb[k])));
+}
