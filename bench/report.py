@@ -126,8 +126,8 @@ def cvode_section(path):
 ## acausim vs CVODE on the chain model
 
 From `build/bench/chain_cvode.json`, written by
-`build/bench/acausim_chain_cvode_bench --out build/bench/chain_cvode.json` (`scripts/bench.sh`
-does not run it; rerun it by hand, then `scripts/bench.sh` or `report.py`). The program is
+`build/bench/acausim_chain_cvode_bench --out build/bench/chain_cvode.json` (run by
+`ACAUSIM_BENCH_CVODE=1 scripts/bench.sh`; a few minutes). The program is
 `bench/chain_cvode_bench.cpp`. The model is `chain` (n uniform rods 1 kg, 0.5 m, released
 horizontal at rest); CVODE (BDF, Newton, dense LU with a difference-quotient Jacobian)
 integrates a hand-written minimal-coordinate ODE of the same system, M(q) q'' = f(q, q'),
@@ -157,9 +157,15 @@ would exceed the long budget).
 {table(["n", "compile", "unknowns", "nonzeros", "steps", "residuals", "Jacobians", "KLU wall", "dense wall"], profile_rows)}
 
 The CVODE side is the best case for a hand-written code: minimal coordinates (2n states, no
-constraints), no index reduction, no algebraic unknowns. acausim integrates the
-index-reduced DAE of bodies, frames and joint forces as the components wrote it. The same
-caveats about this shared machine apply (see below the other tables).
+constraints), no index reduction, no algebraic unknowns. acausim compiles the components'
+equations (about 29 n unknowns after alias elimination and index reduction), and its
+explicit elimination (`engine/solve/ExplicitElimination.h`) then leaves IDA the 2 n joint
+angles and speeds, with the positions, their derivatives and the joint forces computed from
+them in dependency order and the iteration matrix reduced by its Schur complement (the
+*unknowns* column). Below n = 20 the ratio is the cost of a residual evaluated from the
+expression tape against CVODE's hand-coded right-hand side; above it CVODE's dense LU of
+M(q) in every right-hand side costs more than acausim's one factorization per Jacobian. The
+same caveats about this shared machine apply (see below the other tables).
 """
 
 

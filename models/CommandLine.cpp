@@ -225,7 +225,9 @@ int commandDescribe(const std::vector<std::string>& args, std::ostream& out) {
         << layout.nonzeros() << " nonzeros in dF/dy + cj dF/dy' (" << s.jacobianEntries << " symbolic entries dF/dv)\n";
     const ExplicitElimination elimination = eliminateExplicitUnknowns(m, layout, values);
     const IntegratorLayout& integrated = elimination.active() ? elimination.reduced() : layout;
-    out << "explicit elimination:    " << elimination.variables().size() << " unknowns given explicitly by one equation each\n";
+    out << "explicit elimination:    " << elimination.variables().size() << " unknowns given explicitly by one equation each";
+    if (elimination.active()) out << " (integrator tape: " << elimination.tape().instructionCount() << " instructions)";
+    out << "\n";
     out << "integrator unknowns:     " << integrated.size << " (" << integrated.size - static_cast<int>(states.size()) << " algebraic)\n";
     out << "Jacobian nonzeros:       " << integrated.nonzeros() << " in the integrator's iteration matrix\n";
   } catch (const ModelError& e) {

@@ -33,7 +33,7 @@ echo "bench.sh: results in $json"
 # report.py adds its table whenever build/bench/chain_cvode.json exists.
 if [[ "${ACAUSIM_BENCH_CVODE:-0}" = "1" ]]; then
   echo "bench.sh: running the chain benchmark against CVODE"
-  "$build/bench/acausim_chain_cvode_bench" --sizes 1,2,5,10,20,40 --repeat 1 --budget 30 --long-budget 60 --out "$build/bench/chain_cvode.json"
+  "$build/bench/acausim_chain_cvode_bench" --sizes 1,2,5,10,20,40,100 --repeat 3 --budget 30 --long-budget 60 --out "$build/bench/chain_cvode.json"
 fi
 
 python3 "$root/bench/report.py" "$json" "$root/bench/README.md"

@@ -65,6 +65,14 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     if (full.entryThroughDerivative[k]) readsDerivative[model.jacobian[k].equation] = 1;
   std::vector<char> rowReadsDerivative(static_cast<std::size_t>(n), 0);
   for (int r = 0; r < modelRows; ++r) rowReadsDerivative[r] = readsDerivative[full.rowEquation[r]];
+  // Variables the zero-crossing functions read. IDA's root finding evaluates them on its
+  // interpolant, whose y' is only piecewise accurate (constant over a step right after a
+  // restart): such a variable must not be computed from y', or its crossings chatter (a
+  // stop's w > 0 switching back and forth at one instant). It stays an integrator unknown
+  // unless an equation of states alone gives it.
+  std::vector<char> watched(static_cast<std::size_t>(variableCount), 0);
+  for (const auto& relation : model.events.relations)
+    for (std::int64_t v : collectLeaves(relation.crossing, Operation::Variable)) watched[v] = 1;
   std::vector<int> eliminatedColumn, eliminatedRow, pivot;
   // Ready equations by priority: those of states alone before those reading y', then an
   // equation declared by the component that owns its variable (a force law before the
@@ -106,6 +114,7 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     if (column < 0) continue;
     const int equation = full.rowEquation[r];
     const int variable = full.unknownVariable[column];
+    if (derived && watched[variable]) continue;
     const auto found = model.jacobianEntryIndex.find(static_cast<long long>(equation) * variableCount + variable);
     if (found == model.jacobianEntryIndex.end()) continue;
     const Expression& coefficient = model.jacobian[found->second].value;
@@ -241,8 +250,14 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   // expression that read a variable stored later (possible only through a leaf whose
   // derivative cancelled to zero, so that it is missing from the pattern) would break the
   // tape's order, and then nothing is eliminated.
+  // The tape is built for this run's parameter values, folded in as constants: offsets of
+  // zero and unit factors then vanish from it (a rigid offset (r_x, 0) loses half its terms).
   const CompiledModel& m = model;
   TapeBuilder builder(model.inputCount(), [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); });
+  Substitution foldParameters([&parameters](const Expression& leaf) -> std::optional<Expression> {
+    if (leaf.operation() == Operation::Parameter) return constant(parameters.at(static_cast<std::size_t>(leaf.index())));
+    return std::nullopt;
+  });
   std::vector<int> order(static_cast<std::size_t>(variableCount), -1);
   for (int k = 0; k < eliminated; ++k) order[result.variables_[k]] = k;
   for (int k = 0; k < eliminated; ++k) {
@@ -256,10 +271,10 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     });
     for (std::int64_t v : collectLeaves(rest, Operation::Variable))
       if (order[v] >= k) return ExplicitElimination{};
-    builder.addStore(variable, -rest / coefficient);
+    builder.addStore(variable, foldParameters(-rest / coefficient));
   }
   for (int r : keptRows)
-    if (r < modelRows) builder.addOutput(model.system.equations[full.rowEquation[r]].residual);
+    if (r < modelRows) builder.addOutput(foldParameters(model.system.equations[full.rowEquation[r]].residual));
   result.tape_ = builder.build();
 
   result.xValues.assign(result.xColumns.size(), 0.0);

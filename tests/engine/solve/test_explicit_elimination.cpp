@@ -7,6 +7,11 @@
 
 #include <cmath>
 
+#include "components/control/Blocks.h"
+#include "components/planar/Body.h"
+#include "components/planar/FixedTranslation.h"
+#include "components/planar/RevoluteWithStops.h"
+#include "components/planar/World.h"
 #include "engine/solve/ExplicitElimination.h"
 #include "engine/solve/Initialization.h"
 #include "engine/solve/IntegratorLayout.h"
@@ -161,4 +166,51 @@ TEST(ExplicitElimination, ReducedAndFullRunsAgree) {
   // an eliminated variable (a joint force) agrees too, to the same relative level
   const auto fa = reduced.results.series("joint1.frame_b.fy"), fb = full.results.series("joint1.frame_b.fy");
   for (std::size_t k = 0; k < fa.size(); ++k) ASSERT_NEAR(fa[k], fb[k], 1e-6 * (1.0 + std::fabs(fb[k])));
+}
+
+// A joint driven into the upper stop of appendix D.1 (if-branches with events at w = 0 and at
+// the lock angles) and out into the lower one. The relations read the joint's speed; if it
+// were computed from y' (w = der(phi)), IDA's root finding would see it on the interpolant's
+// piecewise-constant y' and the relation w > 0 would switch back and forth at one instant.
+// The elimination leaves such variables to the integrator: the run has the events of the
+// full system's run and the same end state.
+namespace {
+class StopRig : public Component {
+ public:
+  StopRig() : Component("") {
+    using namespace acausim::components;
+    using namespace acausim::components::planar;
+    StopParameters s;
+    s.phiLock1 = -0.5;
+    s.phiLock2 = 0.5;
+    s.events = true;
+    auto& world = add<Fixed>("world");
+    auto& joint = add<RevoluteWithStops>("joint", s, MotorInput::Flange, JointStart{.position = 0.0, .fixedPosition = true, .fixedVelocity = true});
+    auto& toCentre = add<FixedTranslation>("rod_a", 0.25);
+    auto& body = add<Body>("rod", 1.0, 1.0 * 0.25 / 12, 0.0);
+    connect(world.frame, joint.frame_a);
+    connect(joint.frame_b, toCentre.frame_a);
+    connect(toCentre.frame_b, body.frame_a);
+    auto& step = add<control::LogisticStep>("step", 100.0, -101.0, 1.5, 50.0);
+    auto& source = add<control::TorqueSource>("motor");
+    connect(step.y, source.u);
+    connect(source.flange, joint.motor);
+  }
+};
+}  // namespace
+
+TEST(ExplicitElimination, EventRelationsDoNotReadVariablesComputedFromDerivatives) {
+  SimulationOptions o;
+  o.endTime = 3.0;
+  o.outputInterval = 0.01;
+  o.relativeTolerance = o.absoluteTolerance = 1e-6;
+  const auto reduced = test_support::simulate(StopRig(), o);
+  o.explicitElimination = false;
+  const auto full = test_support::simulate(StopRig(), o);
+  EXPECT_GT(reduced.report.statistics.eliminatedUnknowns, 0);
+  EXPECT_EQ(reduced.report.statistics.events, full.report.statistics.events);
+  EXPECT_LT(reduced.report.statistics.events, 20);  // no chattering: a handful of lock entries and exits
+  // both settle in the lower stop under -101 N.m: phi = phi_lock1 - 101 / k_lock (to the
+  // integration tolerance; the two runs agree far closer than the stop's 1e-3 rad scale)
+  EXPECT_NEAR(reduced.results.series("joint.phi").back(), full.results.series("joint.phi").back(), 1e-4);
 }
