@@ -1,18 +1,22 @@
 #pragma once
-// Helpers shared by the tests: compile a component tree and simulate it in one call,
-// and check a compiled model's symbolic Jacobian against finite differences.
+// Helpers shared by the tests: compile a component tree and simulate it in one call, run a
+// registered model with its defaults and summary, and check a compiled model's symbolic
+// Jacobian against finite differences.
 
 #include <cmath>
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "engine/compile/CompiledModel.h"
 #include "engine/solve/Initialization.h"
 #include "engine/solve/ParameterValues.h"
+#include "engine/io/SummaryJson.h"
 #include "engine/solve/ResultSink.h"
 #include "engine/solve/Simulation.h"
+#include "models/Registry.h"
 
 namespace acausim::test_support {
 
@@ -30,6 +34,28 @@ inline SimulationRun simulate(const Component& root, const SimulationOptions& op
   for (const auto& [k, v] : overrides) parameters.set(k, v);
   Simulation simulation(run.model, parameters);
   run.report = simulation.run(options, run.results);
+  return run;
+}
+
+/// A registered model's run at its default settings, with its summary figures.
+struct ModelRun {
+  ResultTable table;
+  RunSummary summary;
+};
+
+/// Runs the registered model `name` (structural values and parameter overrides given) with
+/// its default simulation options and fills the summary with the model's own figures.
+inline ModelRun runRegisteredModel(const std::string& name, const std::map<std::string, double>& overrides = {},
+                                   const std::map<std::string, double>& structural = {}) {
+  const auto* definition = models::findModel(name);
+  if (!definition) throw std::runtime_error("model '" + name + "' is not registered");
+  const auto model = compileModel(*definition->build(models::resolveStructural(*definition, structural)));
+  ParameterValues parameters(model);
+  for (const auto& [key, value] : overrides) parameters.set(key, value);
+  Simulation simulation(model, parameters);
+  ModelRun run;
+  run.summary.report = simulation.run(definition->defaults, run.table);
+  if (definition->summarize) definition->summarize(run.table, parameters, run.summary);
   return run;
 }
 

@@ -69,46 +69,43 @@ double evaluate(const Expression& e, const LeafValue& leafValue) {
   return evaluateMemo(e, leafValue, memo);
 }
 
-std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind) {
-  std::vector<std::int64_t> result;
+namespace {
+// Visits every distinct node of the graph once (iteratively: derivative graphs are deep)
+// until `visit` returns true; true if it did.
+template <class Visit>
+bool anyNode(const Expression& e, Visit visit) {
   std::unordered_set<const ExpressionNode*> seen;
   std::vector<const ExpressionNode*> stack{e.get()};
   while (!stack.empty()) {
     const ExpressionNode* n = stack.back();
     stack.pop_back();
     if (!seen.insert(n).second) continue;
-    if (n->operation == kind && n->arguments.empty()) result.push_back(n->index);
+    if (visit(*n)) return true;
     for (const auto& a : n->arguments) stack.push_back(a.get());
   }
+  return false;
+}
+}  // namespace
+
+std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind) {
+  std::vector<std::int64_t> result;
+  anyNode(e, [&](const ExpressionNode& n) {
+    if (n.operation == kind && n.arguments.empty()) result.push_back(n.index);
+    return false;
+  });
   std::sort(result.begin(), result.end());
   result.erase(std::unique(result.begin(), result.end()), result.end());
   return result;
 }
 
 bool containsLeaf(const Expression& e, Operation kind) {
-  std::unordered_set<const ExpressionNode*> seen;
-  std::vector<const ExpressionNode*> stack{e.get()};
-  while (!stack.empty()) {
-    const ExpressionNode* n = stack.back();
-    stack.pop_back();
-    if (n->operation == kind) return true;
-    if (!seen.insert(n).second) continue;
-    for (const auto& a : n->arguments) stack.push_back(a.get());
-  }
-  return false;
+  return anyNode(e, [kind](const ExpressionNode& n) { return n.operation == kind; });
 }
 
 bool isRunConstant(const Expression& e) {
-  std::unordered_set<const ExpressionNode*> seen;
-  std::vector<const ExpressionNode*> stack{e.get()};
-  while (!stack.empty()) {
-    const ExpressionNode* n = stack.back();
-    stack.pop_back();
-    if (!seen.insert(n).second) continue;
-    if (n->arguments.empty() && n->operation != Operation::Constant && n->operation != Operation::Parameter) return false;
-    for (const auto& a : n->arguments) stack.push_back(a.get());
-  }
-  return true;
+  return !anyNode(e, [](const ExpressionNode& n) {
+    return n.arguments.empty() && n.operation != Operation::Constant && n.operation != Operation::Parameter;
+  });
 }
 
 }  // namespace acausim

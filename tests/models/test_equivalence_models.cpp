@@ -12,22 +12,10 @@ using namespace acausim;
 
 namespace {
 
-struct ModelRun {
-  ResultTable table;
-  RunSummary summary;
-};
+using test_support::ModelRun;
 
 ModelRun runModel(const std::string& name, const std::map<std::string, double>& structural = {}) {
-  const auto* d = models::findModel(name);
-  EXPECT_NE(d, nullptr) << name;
-  const auto root = d->build(models::resolveStructural(*d, structural));
-  const auto model = compileModel(*root);
-  ParameterValues p(model);
-  Simulation simulation(model, p);
-  ModelRun run;
-  run.summary.report = simulation.run(d->defaults, run.table);
-  d->summarize(run.table, p, run.summary);
-  return run;
+  return test_support::runRegisteredModel(name, {}, structural);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "engine/model/ModelError.h"
 #include "models/Registry.h"
+#include "tests/TestSupport.h"
 
 using namespace acausim;
 
@@ -24,16 +25,8 @@ struct ModelRun {
 
 const ModelRun& defaultRun() {
   static const ModelRun run = [] {
-    const auto* definition = models::findModel("pendulum_on_base");
-    if (!definition) throw std::runtime_error("pendulum_on_base is not registered");
-    const auto root = definition->build({});
-    const auto model = compileModel(*root);
-    ParameterValues parameters(model);
-    Simulation simulation(model, parameters);
-    ModelRun r;
-    r.summary.report = simulation.run(definition->defaults, r.table);
-    definition->summarize(r.table, parameters, r.summary);
-    return r;
+    test_support::ModelRun r = test_support::runRegisteredModel("pendulum_on_base");
+    return ModelRun{std::move(r.table), std::move(r.summary)};
   }();
   return run;
 }

@@ -15,6 +15,7 @@
 
 #include "engine/io/MatWriter.h"
 #include "models/Sweep.h"
+#include "tests/models/SweepTestSupport.h"
 #include "models/SweepCommand.h"
 
 using namespace acausim::models;
@@ -22,27 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string temporaryDir(const std::string& name) {
-  // One folder per test process: two test runs at once (a CI run beside a sanitizer run)
-  // must not share a sweep directory.
-  const fs::path p = fs::path(::testing::TempDir()) / ("acausim_sweep_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string writeSpec(const std::string& dir, const std::string& json) {
-  fs::create_directories(dir);
-  const std::string path = dir + "/spec.input.json";
-  std::ofstream(path) << json;
-  return path;
-}
+std::string temporaryDir(const std::string& name) { return acausim::test_support::freshTemporaryDir("acausim_sweep", name); }
+std::string readFile(const fs::path& path) { return acausim::test_support::readWholeFile(path); }
+std::string writeSpec(const std::string& dir, const std::string& json) { return acausim::test_support::writeSweepSpec(dir, json); }
 
 struct Output {
   int status;

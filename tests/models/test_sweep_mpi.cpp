@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "models/Sweep.h"
+#include "tests/models/SweepTestSupport.h"
 #include "models/SweepCommand.h"
 
 using namespace acausim::models;
@@ -35,26 +36,9 @@ constexpr const char* kSpec = R"({"model": "pendulum_cartesian", "parameters": {
 constexpr std::size_t kRuns = 12;
 constexpr std::size_t kFailingRun = 4;
 
-std::string temporaryDir(const std::string& name) {
-  // One folder per test process, so that two test runs at once never share a sweep directory.
-  const fs::path p = fs::path(::testing::TempDir()) / ("acausim_sweep_mpi_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string writeSpec(const std::string& dir, const std::string& json) {
-  fs::create_directories(dir);
-  const std::string path = dir + "/spec.input.json";
-  std::ofstream(path) << json;
-  return path;
-}
+std::string temporaryDir(const std::string& name) { return acausim::test_support::freshTemporaryDir("acausim_sweep_mpi", name); }
+std::string readFile(const fs::path& path) { return acausim::test_support::readWholeFile(path); }
+std::string writeSpec(const std::string& dir, const std::string& json) { return acausim::test_support::writeSweepSpec(dir, json); }
 
 std::vector<std::vector<std::string>> csvRows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
