@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace acausim::test_support {
 
@@ -33,6 +34,26 @@ inline std::string writeSweepSpec(const std::string& dir, const std::string& jso
   const std::string path = dir + "/spec.input.json";
   std::ofstream(path) << json;
   return path;
+}
+
+/// Rows of cells of a CSV text (RFC 4180 quoting: "a,b" and "" inside quotes).
+inline std::vector<std::vector<std::string>> parseCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
+      else if (c == '"') quoted = false;
+      else cell += c;
+    } else if (c == '"') quoted = true;
+    else if (c == ',') row.push_back(cell), cell.clear();
+    else if (c == '\n') row.push_back(cell), cell.clear(), rows.push_back(row), row.clear();
+    else cell += c;
+  }
+  return rows;
 }
 
 }  // namespace acausim::test_support

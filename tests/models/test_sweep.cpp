@@ -44,24 +44,7 @@ Output merge(std::vector<std::string> args) {
   return {status, out.str(), err.str()};
 }
 
-std::vector<std::vector<std::string>> csvRows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
-    } else if (c == '"') quoted = true;
-    else if (c == ',') row.push_back(cell), cell.clear();
-    else if (c == '\n') row.push_back(cell), cell.clear(), rows.push_back(row), row.clear();
-    else cell += c;
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> csvRows(const std::string& text) { return acausim::test_support::parseCsv(text); }
 
 // summary.csv without the wall_seconds column (the only one that differs between runs).
 std::string withoutWallTime(const std::string& csv) {

@@ -40,24 +40,7 @@ std::string temporaryDir(const std::string& name) { return acausim::test_support
 std::string readFile(const fs::path& path) { return acausim::test_support::readWholeFile(path); }
 std::string writeSpec(const std::string& dir, const std::string& json) { return acausim::test_support::writeSweepSpec(dir, json); }
 
-std::vector<std::vector<std::string>> csvRows(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
-    } else if (c == '"') quoted = true;
-    else if (c == ',') row.push_back(cell), cell.clear();
-    else if (c == '\n') row.push_back(cell), cell.clear(), rows.push_back(row), row.clear();
-    else cell += c;
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> csvRows(const std::string& text) { return acausim::test_support::parseCsv(text); }
 
 // The threaded mode, in this process.
 int threadedSweep(const std::string& spec, const std::string& dir) {
