@@ -265,13 +265,16 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     const Expression& residual = model.system.equations[result.equations_[k]].residual;
     const auto found = model.jacobianEntryIndex.find(static_cast<long long>(result.equations_[k]) * variableCount + variable);
     const Expression& coefficient = model.jacobian[found->second].value;
-    const Expression rest = substitute(residual, [variable](const Expression& leaf) -> std::optional<Expression> {
-      if (leaf.operation() == Operation::Variable && leaf.index() == variable) return constant(0.0);
+    // One pass over the (folded) residual: v := 0, and a check of the other variables read.
+    bool orderBroken = false;
+    const Expression rest = substitute(foldParameters(residual), [&](const Expression& leaf) -> std::optional<Expression> {
+      if (leaf.operation() != Operation::Variable) return std::nullopt;
+      if (leaf.index() == variable) return constant(0.0);
+      if (order[leaf.index()] >= k) orderBroken = true;
       return std::nullopt;
     });
-    for (std::int64_t v : collectLeaves(rest, Operation::Variable))
-      if (order[v] >= k) return ExplicitElimination{};
-    builder.addStore(variable, foldParameters(-rest / coefficient));
+    if (orderBroken) return ExplicitElimination{};
+    builder.addStore(variable, -rest / foldParameters(coefficient));
   }
   for (int r : keptRows)
     if (r < modelRows) builder.addOutput(foldParameters(model.system.equations[full.rowEquation[r]].residual));

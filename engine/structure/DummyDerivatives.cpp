@@ -76,6 +76,22 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
   std::vector<bool> colDone(cols, false);
   ColumnChoice choice;
   double determinant = 1;
+  // Each column's largest |entry| over the rows not yet pivoted (first such row on ties).
+  // An elimination step changes only the columns where the pivot row has entries, so only
+  // those are rescanned: the levels of a multibody model are sparse, which makes the search
+  // O(rows x entries per row) per step instead of O(rows x columns).
+  std::vector<double> columnMax(cols, 0.0);
+  std::vector<int> columnArg(cols, -1);
+  auto rescan = [&](int c) {
+    columnMax[c] = 0.0;
+    columnArg[c] = -1;
+    for (int r = 0; r < rows; ++r)
+      if (!rowDone[r] && std::abs(a[r][c]) > columnMax[c]) {
+        columnMax[c] = std::abs(a[r][c]);
+        columnArg[c] = r;
+      }
+  };
+  for (int c = 0; c < cols; ++c) rescan(c);
   for (int step = 0; step < rows; ++step) {
     int pivotRow = -1;
     int pivotCol = -1;
@@ -86,13 +102,10 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
       while (classEnd < order.size() && keys[order[classEnd]] == keys[order[k]]) ++classEnd;
       for (std::size_t q = k; q < classEnd; ++q) {
         const int c = order[q];
-        if (colDone[c]) continue;
-        for (int r = 0; r < rows; ++r) {
-          if (!rowDone[r] && std::abs(a[r][c]) > best) {
-            best = std::abs(a[r][c]);
-            pivotRow = r;
-            pivotCol = c;
-          }
+        if (!colDone[c] && columnMax[c] > best) {
+          best = columnMax[c];
+          pivotRow = columnArg[c];
+          pivotCol = c;
         }
       }
       k = classEnd;
@@ -103,14 +116,16 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
     choice.columns.push_back(pivotCol);
     const double pivot = a[pivotRow][pivotCol];
     determinant *= pivot;
+    std::vector<int> touched;
+    for (int c = 0; c < cols; ++c)
+      if (!colDone[c] && a[pivotRow][c] != 0) touched.push_back(c);
     for (int r = 0; r < rows; ++r) {
       if (rowDone[r] || a[r][pivotCol] == 0) continue;
       const double factor = a[r][pivotCol] / pivot;
-      for (int c = 0; c < cols; ++c) {
-        if (!colDone[c] || c == pivotCol) a[r][c] -= factor * a[pivotRow][c];
-      }
+      for (int c : touched) a[r][c] -= factor * a[pivotRow][c];
       a[r][pivotCol] = 0;
     }
+    for (int c : touched) rescan(c);
   }
   for (int r = 0; r < rows; ++r) {
     if (!rowDone[r]) choice.unpivotedRows.push_back(r);
