@@ -31,7 +31,7 @@ usage:
                                        elimination, differentiated equations, states, index,
                                        Jacobian nonzeros, parameters with defaults and units
   acausim run MODEL [options]          simulate and write results
-  acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume]
+  acausim sweep SPEC.json --out DIR [--jobs N] [--shard K/N] [--resume] [--mpi]
                                        a batch of runs (see 'acausim sweep --help')
   acausim sweep-merge DIR... --out DIR merge shard outputs into one summary
   acausim --help

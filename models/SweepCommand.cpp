@@ -31,6 +31,19 @@ const char* kSweepUsage = R"(sweeps:
       Exit status: the number of failed runs (capped at 125); 2 also for a bad spec.
   acausim sweep-merge DIR... --out DIR
       merges the outputs of shards into one directory and summary.csv.
+
+the spec (JSON):
+  {"model": "pendulum_cartesian",
+   "parameters": {"g": 9.81},                     base values (structural ones too)
+   "sweep": {"L": [0.5, 1.0, 1.5],                a list of values
+             "theta0": {"linspace": [0.1, 1.0, 4]},   first, last, count
+             "m": {"logspace": [0.1, 10, 3]}},    first, last (> 0), count
+   "combine": "grid",                             grid | zip | {"random": {"samples": 100, "seed": 1}}
+   "t_end": 5, "dt": 0.01, "rtol": 1e-8,          run settings (also t_start, atol, max_step)
+   "save": ["x", "y"],                            columns kept per run; [] = summary only
+   "format": "csv"}                               csv | mat (OpenModelica/Dymola layout)
+  With random combination an axis may be {"uniform": [lo, hi]}, {"loguniform": [lo, hi]}
+  or {"normal": [mean, sd]}. Every spec error is reported with its JSON path before any run.
 )";
 
 namespace {
@@ -72,6 +85,9 @@ int guarded(std::ostream& err, F&& body) {
 
 }  // namespace
 
+// True on an MPI worker rank, whose report stream is silenced (only rank 0 prints).
+static bool isMpiWorker(const std::ostream& report, const std::ostream& err) { return &report != &err; }
+
 int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
 #ifdef ACAUSIM_HAVE_MPI
   // With --mpi every rank runs this command line: MPI starts first so that only rank 0
@@ -94,6 +110,10 @@ int runSweepCommand(const std::vector<std::string>& args, std::ostream& out, std
         if (i + 1 >= args.size()) throw SweepUsageError(a + " needs a value");
         return args[++i];
       };
+      if (a == "--help" || a == "-h") {
+        if (!isMpiWorker(report, err)) out << kSweepUsage;
+        return 0;
+      }
       if (a == "--out") settings.outDir = value();
       else if (a == "--jobs" || a == "-j") settings.jobs = parseInteger(value(), a, 1);
       else if (a == "--shard") {
@@ -154,6 +174,10 @@ int runSweepMergeCommand(const std::vector<std::string>& args, std::ostream& out
     bool quiet = false;
     for (std::size_t i = 2; i < args.size(); ++i) {
       const std::string& a = args[i];
+      if (a == "--help" || a == "-h") {
+        out << kSweepUsage;
+        return 0;
+      }
       if (a == "--out") {
         if (i + 1 >= args.size()) throw SweepUsageError("--out needs a value");
         outDir = args[++i];

@@ -119,3 +119,19 @@ TEST(CommandLine, MatOutputHoldsTheSameSeriesAsCsv) {
   }
   EXPECT_DOUBLE_EQ(m.values("L")[0], 1.0);  // parameters in data_1
 }
+
+// `acausim --help` points at `acausim sweep --help`, which must answer with the sweep usage
+// and the spec's format (and exit 0); so must sweep-merge.
+TEST(CommandLine, SweepHelpDescribesTheCommandAndTheSpec) {
+  for (const char* command : {"sweep", "sweep-merge"}) {
+    const Output o = run({command, "--help"});
+    EXPECT_EQ(o.status, 0) << command << ": " << o.err;
+    EXPECT_NE(o.out.find("acausim sweep SPEC.json --out DIR"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("the spec (JSON)"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("linspace"), std::string::npos) << o.out;
+  }
+  // and the chain's describe reports what the explicit elimination left to the integrator
+  const Output d = run({"describe", "chain", "--param", "n=3"});
+  EXPECT_EQ(d.status, 0) << d.err;
+  EXPECT_NE(d.out.find("integrator unknowns:     6 (0 algebraic)"), std::string::npos) << d.out;
+}
