@@ -98,6 +98,7 @@
 #include "components/planar/Prismatic.h"
 #include "components/planar/Revolute.h"
 #include "components/planar/World.h"
+#include "components/planar/WorldForce.h"
 #include "models/Registry.h"
 
 namespace acausim::models {
@@ -107,22 +108,6 @@ namespace {
 using namespace acausim::components;
 using namespace acausim::components::planar;
 constexpr double pi = std::numbers::pi;
-
-/// A force given in the world frame applied at the frame it is connected to (fx, fy are set by
-/// an equation of the owner): frame.fx = -fx, frame.fy = -fy, frame.tau = 0.
-class AppliedForce : public Component {
- public:
-  explicit AppliedForce(std::string name) : Component(std::move(name)) {
-    frame = makeFrame(*this, "frame");
-    fx = variable("fx", {.unit = "N", .description = "force x on the part, world frame"});
-    fy = variable("fy", {.unit = "N", .description = "force y on the part, world frame"});
-    equation(frame.fx == -fx, "applied force x");
-    equation(frame.fy == -fy, "applied force y");
-    equation(frame.tau == 0.0, "no torque");
-  }
-  Frame frame;
-  Expression fx, fy;
-};
 
 /// Holds the connected frame on the ellipse (a cos b, b sin b) without friction (the force on
 /// the ellipse is normal to it) and with phi = 0; beta and its rate are the path's unknowns.
@@ -249,7 +234,7 @@ class BatPercussion : public Component {
       auto& toCentre = add<FixedTranslation>("bat" + s + "_cm", batCentre);
       auto& bat = add<Body>("bat" + s, batMass, batInertia, 0.0);
       auto& toStrike = add<FixedTranslation>("strike" + s, d);
-      auto& force = add<AppliedForce>("force" + s);
+      auto& force = add<WorldForce>("force" + s);
       connect(world.frame, pivot.frame_a);
       connect(pivot.frame_b, toCentre.frame_a);
       connect(toCentre.frame_b, bat.frame_a);

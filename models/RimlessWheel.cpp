@@ -7,8 +7,9 @@
 // spoke k points at -pi/2 + 2 alpha0 k in the hub's frame), each tip on its own PointContact
 // (components/planar/PointContact, continuous law C.3) against the floor y = 0. The floor is
 // the slope: x runs downhill along it, y along its normal, and gravity is tilted instead
-// (TiltedGravity below; the library's bodies have gravity only along -y, so the hub's own g
-// is 0 and the whole weight is applied as a force):
+// (TiltedGravity below: the sweepable parameters are the slope angle gravity.gamma and
+// gravity.g, which a World's (gx, gy) field would not expose; so the hub's own g is 0 and
+// the whole weight is applied as a force):
 //   force on the hub = m g (sin gamma, -cos gamma)
 // Contact (per tip, y its height, v its velocity, s = 1/(1 + exp(1e6 y))):
 //   fn = s (F0 (exp(-k y) - 1) - nu min(vy, 0)),  ft = -s eta vx                  (3.26-3.27)

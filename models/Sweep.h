@@ -195,6 +195,11 @@ SweepOutcome writeSweepSummary(const SweepSpec& spec, const std::string& outDir,
 void showSweepProgress(std::ostream& err, std::size_t complete, std::size_t total, std::size_t failed, double elapsedSeconds,
                        double remainingSeconds, bool done);
 
+/// Inside a catch block: reports the exception being handled as `acausim sweep` does (every
+/// problem of a bad spec on its own line, a model error, anything else as an I/O failure)
+/// and returns the exit status: 2 for a bad spec or model, 3 for anything else.
+int reportSweepFailure(std::ostream& err);
+
 /// The whole sweep into settings.outDir (spec already validated). Throws SweepSpecError
 /// for a directory that holds another sweep, std::runtime_error for I/O problems.
 SweepOutcome runSweep(const SweepSpec& spec, const ModelDefinition& definition, ModelCache& cache,

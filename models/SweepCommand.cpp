@@ -71,15 +71,8 @@ int guarded(std::ostream& err, F&& body) {
   } catch (const SweepUsageError& e) {
     err << "acausim: " << e.what() << "\n";
     return 2;
-  } catch (const SweepSpecError& e) {
-    for (const auto& p : e.problems()) err << "acausim: " << p << "\n";
-    return 2;
-  } catch (const ModelError& e) {
-    err << "acausim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "acausim: sweep: " << e.what() << "\n";
-    return 3;
+  } catch (...) {
+    return reportSweepFailure(err);
   }
 }
 

@@ -61,22 +61,6 @@ std::string hostName() {
   return std::string(name, static_cast<std::size_t>(length));
 }
 
-// Reports the exception being handled as `acausim sweep` does in the threaded mode and
-// returns the exit status: 2 for a bad spec or model, 3 for anything else (I/O).
-int reportFailure(std::ostream& err) {
-  try {
-    throw;
-  } catch (const SweepSpecError& e) {
-    for (const auto& p : e.problems()) err << "acausim: " << p << "\n";
-    return 2;
-  } catch (const ModelError& e) {
-    err << "acausim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "acausim: sweep: " << e.what() << "\n";
-    return 3;
-  }
-}
 
 int exitStatus(std::size_t failed) { return static_cast<int>(std::min<std::size_t>(failed, 125)); }
 
@@ -247,7 +231,7 @@ int coordinate(int workers, const std::string& specPath, const SweepSettings& se
       plan = planSweep(*spec, settings);
     }
   } catch (...) {
-    status = reportFailure(err);
+    status = reportSweepFailure(err);
   }
   const std::string setup = Json{{"status", status}, {"spec", status == 0 ? spec->canonical : std::string()}}.dump();
   for (int worker = 1; worker <= workers; ++worker) sendText(setup, worker, kSetup);
@@ -280,7 +264,7 @@ int coordinate(int workers, const std::string& specPath, const SweepSettings& se
     }
     status = exitStatus(outcome.failed);
   } catch (...) {
-    status = reportFailure(err);
+    status = reportSweepFailure(err);
   }
   return status;
 }

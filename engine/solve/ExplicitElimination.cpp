@@ -60,11 +60,9 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   // only as accurate as IDA's y', which its error test does not control; when a variable can
   // come from either kind (a contact force from its force law or from Newton's law m a = f),
   // the equation of states alone is taken first, and the other one stays a residual.
-  std::vector<char> readsDerivative(static_cast<std::size_t>(modelRows), 0), fromDerivative(static_cast<std::size_t>(n), 0);
+  std::vector<char> readsDerivative(model.system.equations.size(), 0), fromDerivative(static_cast<std::size_t>(n), 0);
   for (std::size_t k = 0; k < model.jacobian.size(); ++k)
     if (full.entryThroughDerivative[k]) readsDerivative[model.jacobian[k].equation] = 1;
-  std::vector<char> rowReadsDerivative(static_cast<std::size_t>(n), 0);
-  for (int r = 0; r < modelRows; ++r) rowReadsDerivative[r] = readsDerivative[full.rowEquation[r]];
   // Variables the zero-crossing functions read. IDA's root finding evaluates them on its
   // interpolant, whose y' is only piecewise accurate (constant over a step right after a
   // restart): such a variable must not be computed from y', or its crossings chatter (a
@@ -86,7 +84,7 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   std::priority_queue<Ready> ready;
   long arrivals = 0;
   auto enqueue = [&](int r) {
-    bool derived = rowReadsDerivative[r];
+    bool derived = readsDerivative[full.rowEquation[r]];
     int last = -1;
     for (const Entry& e : rows[r]) {
       if (known[e.column] && fromDerivative[e.column]) derived = true;
@@ -102,7 +100,7 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     ready.pop();
     if (used[r] || unknownCount[r] != 1) continue;
     int column = -1, position = -1;
-    bool derived = rowReadsDerivative[r];
+    bool derived = readsDerivative[full.rowEquation[r]];
     for (const Entry& e : rows[r]) {
       if (algebraic(e.column) && !known[e.column]) {
         column = e.column;
@@ -139,8 +137,6 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   std::vector<int> eliminatedIndex(static_cast<std::size_t>(n), -1);
   for (std::size_t k = 0; k < eliminatedColumn.size(); ++k) eliminatedIndex[eliminatedColumn[k]] = static_cast<int>(k);
   IntegratorLayout& reduced = result.reduced_;
-  reduced.selection = full.selection;
-  reduced.levelIsConstant = full.levelIsConstant;
   for (int c = 0; c < n; ++c) {
     if (known[c]) continue;
     reducedColumn[c] = static_cast<int>(reduced.unknownVariable.size());
@@ -206,7 +202,7 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
       if (reducedColumn[e.column] >= 0) {
         columns.push_back(reducedColumn[e.column]);
         result.rowDirectPosition.push_back(e.position);
-        result.rowDirectTarget.push_back(reducedColumn[e.column]);
+        result.rowDirectColumn.push_back(reducedColumn[e.column]);
       } else {
         const int j = eliminatedIndex[e.column];
         columns.insert(columns.end(), xPattern[j].begin(), xPattern[j].end());
@@ -303,7 +299,7 @@ void ExplicitElimination::reduceMatrix(const std::vector<double>& full, std::vec
   const int rows = static_cast<int>(rowTargetStart.size()) - 1;
   for (int i = 0; i < rows; ++i) {
     for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) acc[rowTargetColumn[t]] = 0.0;
-    for (int d = rowDirectStart[i]; d < rowDirectStart[i + 1]; ++d) acc[rowDirectTarget[d]] += full[rowDirectPosition[d]];
+    for (int d = rowDirectStart[i]; d < rowDirectStart[i + 1]; ++d) acc[rowDirectColumn[d]] += full[rowDirectPosition[d]];
     for (int q = rowCouplingStart[i]; q < rowCouplingStart[i + 1]; ++q) {
       const double factor = full[rowCouplingPosition[q]];
       const int j = rowCouplingIndex[q];

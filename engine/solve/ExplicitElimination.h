@@ -51,6 +51,9 @@ class ExplicitElimination {
   const std::vector<int>& equations() const { return equations_; }
   /// The integrator layout after elimination: unknownVariable etc. refer to the kept
   /// unknowns, rows are the kept model equations (rowEquation) then the order reductions.
+  /// Only the integrator's view is filled in (unknowns, rows, CSC pattern, order
+  /// reductions); the selection, its levels and the Jacobian entries' positions stay with
+  /// the full layout the plan was made from.
   const IntegratorLayout& reduced() const { return reduced_; }
   /// Stores the eliminated variables into the work array's variable slots, then yields one
   /// residual per kept model equation (outputs, in reduced row order).
@@ -74,8 +77,8 @@ class ExplicitElimination {
   std::vector<int> pivotPosition;
   std::vector<int> directStart, directPosition, directColumn;
   std::vector<int> couplingStart, couplingPosition, couplingIndex;
-  // per kept row: the same, with targets in the reduced CSC
-  std::vector<int> rowDirectStart, rowDirectPosition, rowDirectTarget;
+  // per kept row: the same (entries in kept columns, couplings to eliminated unknowns)
+  std::vector<int> rowDirectStart, rowDirectPosition, rowDirectColumn;
   std::vector<int> rowCouplingStart, rowCouplingPosition, rowCouplingIndex;
   std::vector<int> rowTargetStart, rowTargetColumn, rowTargetPosition;  // reduced row pattern -> CSC position
   mutable std::vector<double> xValues, accumulator;

@@ -85,7 +85,7 @@ int freeSolver(SUNLinearSolver solver) {
 
 }  // namespace
 
-SUNLinearSolver makeKluLinearSolver(SUNMatrix, SUNContext context) {
+SUNLinearSolver makeKluLinearSolver(SUNContext context) {
   SUNLinearSolver solver = SUNLinSolNewEmpty(context);
   if (!solver) return nullptr;
   auto* c = new KluContent;

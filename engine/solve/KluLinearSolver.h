@@ -22,8 +22,8 @@
 
 namespace acausim {
 
-/// A new solver for matrices like `matrix` (used for sizing only); free it with
-/// SUNLinSolFree. Returns nullptr if memory cannot be allocated.
-SUNLinearSolver makeKluLinearSolver(SUNMatrix matrix, SUNContext context);
+/// A new solver (sized by the first matrix it sets up); free it with SUNLinSolFree.
+/// Returns nullptr if memory cannot be allocated.
+SUNLinearSolver makeKluLinearSolver(SUNContext context);
 
 }  // namespace acausim

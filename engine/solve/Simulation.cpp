@@ -364,7 +364,7 @@ struct Simulation::Impl {
     if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");
     if (options.linearSolver == LinearSolverKind::Klu) {
       matrix = checkPointer(SUNSparseMatrix(n, n, std::max(layout.nonzeros(), 1), CSC_MAT, context), "SUNSparseMatrix");
-      linearSolver = checkPointer(makeKluLinearSolver(matrix, context), "makeKluLinearSolver");
+      linearSolver = checkPointer(makeKluLinearSolver(context), "makeKluLinearSolver");
     } else {
       matrix = checkPointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix");
       linearSolver = checkPointer(SUNLinSol_Dense(y, matrix, context), "SUNLinSol_Dense");

@@ -12,6 +12,7 @@
 #include "components/biped/FootContact.h"
 #include "components/planar/Body.h"
 #include "components/planar/PointContact.h"
+#include "components/planar/WorldForce.h"
 #include "engine/solve/Initialization.h"
 #include "tests/TestSupport.h"
 
@@ -25,28 +26,16 @@ constexpr double g0 = 9.81;
 constexpr double mass = 1.0;        // [kg]
 constexpr double sideForce = 2.0;   // [N] along +x, applied from t = 0
 
-/// A constant force F [N] along +x on the frame it is connected to (flows are into the
-/// component: frame_a.fx = -F pushes the other side with +F).
-class SideForce : public Component {
- public:
-  SideForce(std::string name, double force) : Component(std::move(name)) {
-    frame_a = makeFrame(*this, "frame_a");
-    const Expression f = parameter("F", force, {.unit = "N", .description = "force along +x"});
-    equation(frame_a.fx == -f, "push along +x");
-    equation(frame_a.fy == 0.0, "no vertical force");
-    equation(frame_a.tau == 0.0, "no moment");
-  }
-  Frame frame_a;
-};
-
 /// A body resting on the floor at its static penetration, pushed sideways by F.
 class LoadedFoot : public Component {
  public:
   LoadedFoot(bool sticky, double restingHeight) : Component("") {
     auto& body = add<Body>("body", mass, 0.01, g0,
                            BodyStart{.x = 0.0, .y = restingHeight, .fixedPosition = true, .fixedVelocity = true});
-    auto& push = add<SideForce>("push", sideForce);
-    connect(body.frame_a, push.frame_a);
+    auto& push = add<WorldForce>("push");
+    connect(body.frame_a, push.frame);
+    equation(push.fx == sideForce, "constant push along +x");
+    equation(push.fy == 0.0, "no vertical push");
     if (sticky) {
       auto& contact = add<biped::FootContact>("contact", biped::FootContactOptions{});
       connect(body.frame_a, contact.frame_a);
