@@ -53,6 +53,7 @@ add_library(acausim_engine
   engine/transform/AliasElimination.cpp
   engine/transform/IndexReduction.cpp
   engine/compile/Tape.cpp
+  engine/compile/TapeSpecialization.cpp
   engine/compile/SymbolicJacobian.cpp
   engine/compile/EventExtraction.cpp
   engine/compile/CompiledModel.cpp

@@ -3,9 +3,7 @@
 // touch-down (parameter stop_steps = 20); the model's default solver settings (rtol 1e-8,
 // atol 1e-9, outputs every 0.01 s) and the best of three runs (the machine is shared).
 // Rows: the default gait (theta_s 0.3 rad, t_s 1.5 s), and the same with outputs
-// interpolated between the integrator's own steps (--interpolate-outputs). The bounded-
-// flywheel option of the issue does not exist yet (see the model's header), so it has no
-// row. Prints a Markdown table (scripts/bench.sh puts it in bench/README.md). Asserts nothing.
+// interpolated between the integrator's own steps (--interpolate-outputs). Prints a Markdown table (scripts/bench.sh puts it in bench/README.md). Asserts nothing.
 
 #include <algorithm>
 #include <chrono>
@@ -30,7 +28,7 @@ struct Row {
 };
 
 Row measure(const std::string& name, const models::ModelDefinition& definition, const std::shared_ptr<const CompiledModel>& model,
-            bool interpolateOutputs) {
+            OutputStepping stepping) {
   Row row;
   row.name = name;
   row.wallSeconds = 1e300;
@@ -41,7 +39,7 @@ Row measure(const std::string& name, const models::ModelDefinition& definition, 
     ResultTable table;
     SimulationOptions options = definition.defaults;
     options.endTime = 60.0;  // the run ends at the 20th touch-down, long before
-    options.stopAtOutputTimes = !interpolateOutputs;
+    options.outputStepping = stepping;
     const auto start = std::chrono::steady_clock::now();
     const SimulationReport report = simulation.run(options, table);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -69,8 +67,8 @@ int main() {
   const double compileSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - compileStart).count();
 
   std::vector<Row> rows;
-  rows.push_back(measure("default gait, step onto every output instant", *definition, model, false));
-  rows.push_back(measure("default gait, --interpolate-outputs", *definition, model, true));
+  rows.push_back(measure("default gait, step onto every output instant", *definition, model, OutputStepping::StepOnto));
+  rows.push_back(measure("default gait, --interpolate-outputs", *definition, model, OutputStepping::Interpolate));
 
   std::printf("Compile (flatten to tapes): %.2f s.\n\n", compileSeconds);
   std::printf("| run | steps | simulated [s] | wall [s] | wall / simulated | integrator steps | residual evals | Jacobian evals |\n");

@@ -52,8 +52,10 @@ run options:
   --no-dynamic-states    keep the initial state selection for the whole run
   --no-elimination       integrate every unknown (no explicit elimination of the
                          algebraic unknowns that one equation gives explicitly)
-  --interpolate-outputs  do not step onto output instants; interpolate rows between steps
+  --interpolate-outputs  never step onto output instants; interpolate rows between steps
                          (fewer steps; algebraic outputs such as forces are less accurate)
+  --step-onto-outputs    always step onto output instants, so that every row is a solution
+                         point (default: only while the integrator has algebraic unknowns)
   --max-step H           largest integrator step [s]
   --max-steps N          stop with a failure after N integrator steps (default 50000000)
   --progress             progress on stderr (default: only when stderr is a terminal)
@@ -87,7 +89,7 @@ struct RunArguments {
   JacobianKind jacobian = JacobianKind::Symbolic;
   bool dynamicStates = true;
   bool elimination = true;
-  bool interpolateOutputs = false;
+  OutputStepping outputStepping = OutputStepping::Automatic;
   bool quiet = false;
   bool progress = false;
 };
@@ -141,7 +143,9 @@ RunArguments parseRun(const std::vector<std::string>& args, std::size_t first) {
     } else if (a == "--no-elimination") {
       r.elimination = false;
     } else if (a == "--interpolate-outputs") {
-      r.interpolateOutputs = true;
+      r.outputStepping = OutputStepping::Interpolate;
+    } else if (a == "--step-onto-outputs") {
+      r.outputStepping = OutputStepping::StepOnto;
     } else if (a == "--quiet") {
       r.quiet = true;
     } else if (a == "--progress") {
@@ -226,7 +230,9 @@ int commandDescribe(const std::vector<std::string>& args, std::ostream& out) {
     const ExplicitElimination elimination = eliminateExplicitUnknowns(m, layout, values);
     const IntegratorLayout& integrated = elimination.active() ? elimination.reduced() : layout;
     out << "explicit elimination:    " << elimination.variables().size() << " unknowns given explicitly by one equation each";
-    if (elimination.active()) out << " (integrator tape: " << elimination.tape().instructionCount() << " instructions)";
+    if (elimination.active())
+      out << " (tapes for this run's parameters: " << elimination.tape().instructionCount() << " instructions for all of them, "
+          << elimination.residualTape().instructionCount() << " for the integrator's residual)";
     out << "\n";
     out << "integrator unknowns:     " << integrated.size << " (" << integrated.size - static_cast<int>(states.size()) << " algebraic)\n";
     out << "Jacobian nonzeros:       " << integrated.nonzeros() << " in the integrator's iteration matrix\n";
@@ -264,7 +270,7 @@ int commandRun(const std::vector<std::string>& args, std::ostream& out, std::ost
   options.jacobian = a.jacobian;
   options.dynamicStateSelection = a.dynamicStates;
   options.explicitElimination = a.elimination;
-  options.stopAtOutputTimes = !a.interpolateOutputs;
+  options.outputStepping = a.outputStepping;
   if (!(options.endTime >= options.startTime)) throw UsageError("--t-end must not be before the start time");
   if (!(options.outputInterval > 0)) throw UsageError("--dt must be positive");
   if (!(options.relativeTolerance > 0) || !(options.absoluteTolerance > 0)) throw UsageError("tolerances must be positive");

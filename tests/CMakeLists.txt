@@ -17,7 +17,7 @@ acausim_add_test(test_structure
 acausim_add_test(test_expr engine/expr/test_expression.cpp engine/expr/test_differentiation.cpp)
 acausim_add_test(test_model engine/model/test_flatten.cpp)
 acausim_add_test(test_transform engine/transform/test_alias_elimination.cpp engine/transform/test_index_reduction.cpp engine/transform/test_balance_check.cpp)
-acausim_add_test(test_compile engine/compile/test_tape.cpp engine/compile/test_jacobian.cpp)
+acausim_add_test(test_compile engine/compile/test_tape.cpp engine/compile/test_tape_specialization.cpp engine/compile/test_jacobian.cpp)
 acausim_add_test(test_solve engine/solve/test_simulation.cpp engine/solve/test_errors.cpp engine/solve/test_events.cpp
   engine/solve/test_explicit_elimination.cpp)
 acausim_add_test(test_models models/test_models.cpp models/test_command_line.cpp)

@@ -2,13 +2,16 @@
 // The immutable product of the compiler: the index-reduced system, its structure, the
 // symbolic Jacobian and the tapes that evaluate them. Nothing in here changes during a
 // simulation, so one CompiledModel serves any number of simulations on any number of
-// threads (each simulation owns its state: solve/Simulation.h).
+// threads (each simulation owns its state: solve/Simulation.h). The one thing that fills
+// after compilation is `memo`, a thread-safe cache of artifacts derived from the model
+// alone (compile/ArtifactMemo.h).
 
 #include <memory>
 #include <unordered_map>
 #include <string>
 #include <vector>
 
+#include "engine/compile/ArtifactMemo.h"
 #include "engine/compile/EventExtraction.h"
 #include "engine/compile/SymbolicJacobian.h"
 #include "engine/compile/Tape.h"
@@ -108,6 +111,9 @@ struct CompiledModel {
   Tape actionTape;                          // outputs: every action value, in order
   std::vector<OutputColumn> outputs;
   CompileStatistics statistics;
+  // Derived artifacts that runs compute lazily and share (the explicit elimination's plan
+  // per state selection): a cache, not state, so it may fill while the model is const.
+  ArtifactMemo memo;
 };
 
 struct CompileOptions {

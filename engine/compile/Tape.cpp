@@ -1,6 +1,9 @@
 #include "engine/compile/Tape.h"
 
+#include "engine/expr/ScalarOperation.h"
+
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -17,7 +20,30 @@ void Tape::initializeWork(std::vector<double>& work) const {
   for (std::size_t k = 0; k < constants_.size(); ++k) work[inputCount_ + k] = constants_[k];
 }
 
-TapeBuilder::TapeBuilder(int inputCount, InputSlot inputSlot) : inputCount_(inputCount), inputSlot_(std::move(inputSlot)) {}
+TapeBuilder::TapeBuilder(int inputCount, InputSlot inputSlot)
+    : inputCount_(inputCount), inputSlot_(std::move(inputSlot)), inputRead_(static_cast<std::size_t>(std::max(inputCount, 0)), 0) {}
+
+void Tape::evaluate(double* w) const {
+  double* out = w + firstInstructionSlot_;
+  for (const TapeInstruction& i : instructions_) {
+    double r;
+    switch (i.operation) {
+      case Operation::Add: r = w[i.a] + w[i.b]; break;
+      case Operation::Subtract: r = w[i.a] - w[i.b]; break;
+      case Operation::Multiply: r = w[i.a] * w[i.b]; break;
+      case Operation::Divide: r = w[i.a] / w[i.b]; break;
+      case Operation::Negate: r = -w[i.a]; break;
+      case Operation::MultiplyAdd: r = w[i.a] * w[i.b] + w[i.c]; break;
+      case Operation::MultiplySubtract: r = w[i.a] * w[i.b] - w[i.c]; break;
+      case Operation::NegatedMultiplyAdd: r = w[i.c] - w[i.a] * w[i.b]; break;
+      case Operation::Sin: r = std::sin(w[i.a]); break;
+      case Operation::Cos: r = std::cos(w[i.a]); break;
+      default: r = applyOperation(i.operation, w[i.a], w[i.b], w[i.c]); break;
+    }
+    *out++ = r;
+  }
+  for (const Store& s : stores_) w[s.target] = w[s.source];
+}
 
 int TapeBuilder::slotOf(const Expression& root) {
   // Iterative post-order walk: graphs from symbolic differentiation can be deep.
@@ -55,10 +81,15 @@ int TapeBuilder::slotOf(const Expression& root) {
         if (node->arguments.empty()) {  // Variable, Parameter, Time, Discrete, Mode, ...: an input
           slot = inputSlot_(*node);
           if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
+          const auto stored = storedSlot_.find(slot);
+          if (stored != storedSlot_.end()) slot = stored->second;  // a stored input: read the stored value
+          else inputRead_[slot] = 1;
           break;
         }
         int s[3] = {0, 0, 0};
         for (std::size_t i = 0; i < node->arguments.size(); ++i) s[i] = memo_.at(node->arguments[i].get());
+        // a + b and a * b are one value in either order (exact in IEEE arithmetic)
+        if ((node->operation == Operation::Add || node->operation == Operation::Multiply) && s[1] < s[0]) std::swap(s[0], s[1]);
         auto key = std::make_tuple(static_cast<int>(node->operation), s[0], s[1], s[2]);
         auto found = valueNumber_.find(key);
         if (found != valueNumber_.end()) {
@@ -83,9 +114,11 @@ int TapeBuilder::addOutput(const Expression& e) {
 
 void TapeBuilder::addStore(int target, const Expression& e) {
   if (target < 0 || target >= inputCount_) throw std::logic_error("TapeBuilder: store into a slot that is not an input");
+  if (inputRead_[target] || storedSlot_.count(target)) throw std::logic_error("TapeBuilder: store into an input already read or stored");
   keepAlive_.push_back(e);
   const int source = slotOf(e);
-  stores_.push_back({static_cast<int>(instructions_.size()), source, target});
+  stores_.push_back({source, target});
+  storedSlot_.emplace(target, source);
 }
 
 Tape TapeBuilder::build() {

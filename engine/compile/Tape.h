@@ -8,12 +8,17 @@
 // operation on the same slots share one slot, so common subexpressions are computed once
 // across all outputs, whether the graph shared them or not.
 //
-// A tape may also store values into input slots as it runs (TapeBuilder::addStore): later
-// instructions that read that input see the stored value. The explicit elimination of the
-// integrator (engine/solve/ExplicitElimination.h) computes eliminated variables this way,
-// in order, before the residuals that read them. A store must come before every
-// instruction that reads its slot (the builder's caller guarantees it), since value
-// numbering would otherwise merge a read before the store with one after it.
+// A tape may also store values into input slots (TapeBuilder::addStore): the explicit
+// elimination of the integrator (engine/solve/ExplicitElimination.h) computes eliminated
+// variables this way, in order, before the residuals that read them. The builder rewires
+// every later reader of a stored input to the stored value's own slot, so the instruction
+// list is one straight run; the stores are copies made after it, for the callers that read
+// the variables from the work array. A store must come before every instruction that reads
+// its slot (the builder checks it).
+//
+// The interpreter is a switch over a 16-byte instruction with the operand loads inside
+// each case (a case reads only the operands it has); specialized tapes also hold fused
+// multiply-adds (TapeSpecialization.h).
 
 #include <cstdint>
 #include <functional>
@@ -32,6 +37,10 @@ struct TapeInstruction {
   std::int32_t a, b, c;  // argument slots (unused ones are 0)
 };
 
+class Tape;
+enum class StorePolicy;
+Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values, StorePolicy stores);
+
 class Tape {
  public:
   int inputCount() const { return inputCount_; }
@@ -42,23 +51,15 @@ class Tape {
 
   /// Sizes `work` and writes the constants; inputs are left for the caller.
   void initializeWork(std::vector<double>& work) const;
-  /// Runs every instruction (and store); outputs are then at work[outputs()[k]].
-  void evaluate(double* work) const {
-    double* out = work + firstInstructionSlot_;
-    if (stores_.empty()) {
-      for (const TapeInstruction& i : instructions_) *out++ = applyOperation(i.operation, work[i.a], work[i.b], work[i.c]);
-      return;
-    }
-    const TapeInstruction* next = instructions_.data();
-    for (const Store& s : stores_) {
-      for (const TapeInstruction* end = instructions_.data() + s.afterInstructions; next < end; ++next)
-        *out++ = applyOperation(next->operation, work[next->a], work[next->b], work[next->c]);
-      work[s.target] = work[s.source];
-    }
-    for (const TapeInstruction* end = instructions_.data() + instructions_.size(); next < end; ++next)
-      *out++ = applyOperation(next->operation, work[next->a], work[next->b], work[next->c]);
-  }
+  /// Runs every instruction, then the stores; outputs are then at work[outputs()[k]].
+  void evaluate(double* work) const;
   int storeCount() const { return static_cast<int>(stores_.size()); }
+  /// The input slot each store writes, in order.
+  std::vector<int> storeTargets() const {
+    std::vector<int> targets;
+    for (const Store& s : stores_) targets.push_back(s.target);
+    return targets;
+  }
   /// Copies the outputs into `values` (size outputs().size()).
   void gatherOutputs(const double* work, double* values) const {
     for (std::size_t k = 0; k < outputs_.size(); ++k) values[k] = work[outputs_[k]];
@@ -66,14 +67,15 @@ class Tape {
 
  private:
   friend class TapeBuilder;
+  friend Tape specializeTape(const Tape&, const std::vector<char>&, const std::vector<double>&, StorePolicy);
   int inputCount_ = 0;
   int firstInstructionSlot_ = 0;
   std::vector<double> constants_;
   std::vector<TapeInstruction> instructions_;
   std::vector<int> outputs_;
-  // work[target] = work[source] once the first afterInstructions instructions have run
+  // work[target] = work[source] after the instructions
   struct Store {
-    int afterInstructions, source, target;
+    int source, target;
   };
   std::vector<Store> stores_;
 };
@@ -106,6 +108,8 @@ class TapeBuilder {
   std::vector<Expression> keepAlive_;
   std::vector<int> outputs_;
   std::vector<Tape::Store> stores_;  // source slots provisional until build()
+  std::unordered_map<int, int> storedSlot_;  // stored input slot -> the stored value's slot
+  std::vector<char> inputRead_;              // input slots some instruction or output read
 };
 
 }  // namespace acausim

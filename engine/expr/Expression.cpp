@@ -62,6 +62,9 @@ OperationInfo info(Operation operation) {
     case Operation::PreDiscrete: return {"preDiscrete", 0};
     case Operation::Mode: return {"mode", 0};
     case Operation::SampleFlag: return {"sampleFlag", 0};
+    case Operation::MultiplyAdd: return {"fma", 3};
+    case Operation::MultiplySubtract: return {"fms", 3};
+    case Operation::NegatedMultiplyAdd: return {"fnma", 3};
   }
   return {"?", 0};
 }

@@ -68,6 +68,12 @@ enum class Operation : std::uint8_t {
   PreDiscrete,  // leaf: pre() of flat discrete variable `index`
   Mode,         // leaf: value (0/1) of event-generating relation `index`, frozen between events
   SampleFlag,   // leaf: 1 during the event instant of sample clock `index`, else 0
+  // ---- fused, tape-only (engine/compile/TapeSpecialization.h makes them; expressions
+  // never contain them): a * b + c, a * b - c, c - a * b, each rounded as the two
+  // operations it replaces ----
+  MultiplyAdd,
+  MultiplySubtract,
+  NegatedMultiplyAdd,
 };
 
 /// Printable name of an operation ("sin", "+", ...).

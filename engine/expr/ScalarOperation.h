@@ -39,6 +39,10 @@ inline double applyOperation(Operation operation, double a, double b, double c) 
     case Operation::Or: return (a != 0.0 || b != 0.0) ? 1.0 : 0.0;
     case Operation::Not: return a == 0.0 ? 1.0 : 0.0;
     case Operation::NoEvent: return a;
+    // two roundings, as the multiply and the add they replace (not std::fma)
+    case Operation::MultiplyAdd: return a * b + c;
+    case Operation::MultiplySubtract: return a * b - c;
+    case Operation::NegatedMultiplyAdd: return c - a * b;
     default: return std::nan("");  // leaves and Derivative have no scalar meaning
   }
 }

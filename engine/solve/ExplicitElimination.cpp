@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
+#include <string>
 #include <tuple>
 #include <stdexcept>
 
+#include "engine/compile/TapeSpecialization.h"
 #include "engine/expr/Transform.h"
 
 namespace acausim {
@@ -32,9 +34,10 @@ std::vector<int> sortedUnion(std::vector<int> values) {
 
 }  // namespace
 
-ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
-                                              const std::vector<double>& parameters) {
-  ExplicitElimination result;
+std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const CompiledModel& model, const IntegratorLayout& full,
+                                                                       const std::vector<double>& parameters) {
+  auto plan = std::make_shared<ExplicitEliminationPlan>();
+  ExplicitEliminationPlan& result = *plan;
   const int n = full.size;
   const int modelRows = full.modelEquations;
   const long long variableCount = model.variableCount();
@@ -125,18 +128,18 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     eliminatedColumn.push_back(column);
     eliminatedRow.push_back(r);
     pivot.push_back(position);
-    result.variables_.push_back(variable);
-    result.equations_.push_back(equation);
+    result.variables.push_back(variable);
+    result.equations.push_back(equation);
     for (int other : rowsOfColumn[column])
       if (--unknownCount[other] == 1 && !used[other]) enqueue(other);
   }
-  if (eliminatedColumn.empty()) return result;
+  if (eliminatedColumn.empty()) return nullptr;
 
   // The reduced layout: kept unknowns (columns) and rows, in their original order.
   std::vector<int> reducedColumn(static_cast<std::size_t>(n), -1), reducedRow(static_cast<std::size_t>(n), -1);
   std::vector<int> eliminatedIndex(static_cast<std::size_t>(n), -1);
   for (std::size_t k = 0; k < eliminatedColumn.size(); ++k) eliminatedIndex[eliminatedColumn[k]] = static_cast<int>(k);
-  IntegratorLayout& reduced = result.reduced_;
+  IntegratorLayout& reduced = result.reduced;
   for (int c = 0; c < n; ++c) {
     if (known[c]) continue;
     reducedColumn[c] = static_cast<int>(reduced.unknownVariable.size());
@@ -214,6 +217,18 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
     result.rowDirectStart.push_back(static_cast<int>(result.rowDirectPosition.size()));
     result.rowCouplingStart.push_back(static_cast<int>(result.rowCouplingPosition.size()));
   }
+  // Rows of X that the reduced matrix reads, directly or through later rows of X: the
+  // others (for a chain, the positions and velocities, which no kept equation reads) are
+  // skipped by reduceMatrix.
+  {
+    std::vector<char> needed(static_cast<std::size_t>(eliminated), 0);
+    for (int j : result.rowCouplingIndex) needed[j] = 1;
+    for (int k = eliminated - 1; k >= 0; --k)
+      if (needed[k])
+        for (int q = result.couplingStart[k]; q < result.couplingStart[k + 1]; ++q) needed[result.couplingIndex[q]] = 1;
+    for (int k = 0; k < eliminated; ++k)
+      if (needed[k]) result.neededRows.push_back(k);
+  }
   // CSC of the reduced matrix (rows sorted within each column), and for every reduced-row
   // pattern entry its CSC position.
   reduced.columnStart.assign(static_cast<std::size_t>(reduced.size) + 1, 0);
@@ -245,46 +260,124 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   // residuals. Leaves of eliminated variables read their slots after the stores; a store
   // expression that read a variable stored later (possible only through a leaf whose
   // derivative cancelled to zero, so that it is missing from the pattern) would break the
-  // tape's order, and then nothing is eliminated.
-  // The tape is built for this run's parameter values, folded in as constants: offsets of
-  // zero and unit factors then vanish from it (a rigid offset (r_x, 0) loses half its terms).
+  // tape's order, and then nothing is eliminated. Parameters stay inputs: the plan serves
+  // any parameter values with nonzero pivots, and each run specializes the tape.
   const CompiledModel& m = model;
   TapeBuilder builder(model.inputCount(), [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); });
-  Substitution foldParameters([&parameters](const Expression& leaf) -> std::optional<Expression> {
-    if (leaf.operation() == Operation::Parameter) return constant(parameters.at(static_cast<std::size_t>(leaf.index())));
-    return std::nullopt;
-  });
+  TapeBuilder pivots(model.inputCount(), [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); });
   std::vector<int> order(static_cast<std::size_t>(variableCount), -1);
-  for (int k = 0; k < eliminated; ++k) order[result.variables_[k]] = k;
+  for (int k = 0; k < eliminated; ++k) order[result.variables[k]] = k;
   for (int k = 0; k < eliminated; ++k) {
-    const int variable = result.variables_[k];
-    const Expression& residual = model.system.equations[result.equations_[k]].residual;
-    const auto found = model.jacobianEntryIndex.find(static_cast<long long>(result.equations_[k]) * variableCount + variable);
+    const int variable = result.variables[k];
+    const Expression& residual = model.system.equations[result.equations[k]].residual;
+    const auto found = model.jacobianEntryIndex.find(static_cast<long long>(result.equations[k]) * variableCount + variable);
     const Expression& coefficient = model.jacobian[found->second].value;
-    // One pass over the (folded) residual: v := 0, and a check of the other variables read.
+    // One pass over the residual: v := 0, and a check of the other variables read.
     bool orderBroken = false;
-    const Expression rest = substitute(foldParameters(residual), [&](const Expression& leaf) -> std::optional<Expression> {
+    const Expression rest = substitute(residual, [&](const Expression& leaf) -> std::optional<Expression> {
       if (leaf.operation() != Operation::Variable) return std::nullopt;
       if (leaf.index() == variable) return constant(0.0);
       if (order[leaf.index()] >= k) orderBroken = true;
       return std::nullopt;
     });
-    if (orderBroken) return ExplicitElimination{};
-    builder.addStore(variable, -rest / foldParameters(coefficient));
+    if (orderBroken) return nullptr;
+    builder.addStore(variable, -rest / coefficient);
+    pivots.addOutput(coefficient);
   }
   for (int r : keptRows)
-    if (r < modelRows) builder.addOutput(foldParameters(model.system.equations[full.rowEquation[r]].residual));
-  result.tape_ = builder.build();
+    if (r < modelRows) builder.addOutput(model.system.equations[full.rowEquation[r]].residual);
+  result.tape = builder.build();
+  result.pivotTape = pivots.build();
+  return plan;
+}
 
-  result.xValues.assign(result.xColumns.size(), 0.0);
-  result.accumulator.assign(static_cast<std::size_t>(reduced.size), 0.0);
+namespace {
+
+// The memo key of a selection: the layout's unknowns and which of them are differential
+// (everything the plan reads from the layout follows from these).
+std::string selectionKey(const IntegratorLayout& full) {
+  std::string key;
+  key.reserve(static_cast<std::size_t>(full.size) * 5);
+  for (int i = 0; i < full.size; ++i) {
+    const int v = full.unknownVariable[i];
+    key.append(reinterpret_cast<const char*>(&v), sizeof v);
+    key.push_back(full.unknownIsDifferential[i] ? 'd' : 'a');
+  }
+  return key;
+}
+
+std::vector<double> parameterInputs(const CompiledModel& model, const std::vector<double>& parameters, std::vector<char>* known) {
+  std::vector<double> values(static_cast<std::size_t>(model.inputCount()), 0.0);
+  if (known) known->assign(values.size(), 0);
+  for (int p = 0; p < model.parameterCount(); ++p) {
+    values[model.parameterSlot(p)] = parameters.at(static_cast<std::size_t>(p));
+    if (known) (*known)[model.parameterSlot(p)] = 1;
+  }
+  return values;
+}
+
+bool pivotsUsable(const ExplicitEliminationPlan& plan, const std::vector<double>& inputs) {
+  std::vector<double> work;
+  plan.pivotTape.initializeWork(work);
+  std::copy(inputs.begin(), inputs.end(), work.begin());
+  plan.pivotTape.evaluate(work.data());
+  for (int slot : plan.pivotTape.outputs())
+    if (!(std::isfinite(work[slot]) && work[slot] != 0.0)) return false;
+  return true;
+}
+
+// Stands for "nothing to eliminate" in the memo.
+struct NoElimination {};
+
+}  // namespace
+
+const std::vector<int>& ExplicitElimination::variables() const {
+  static const std::vector<int> none;
+  return plan_ ? plan_->variables : none;
+}
+const std::vector<int>& ExplicitElimination::equations() const {
+  static const std::vector<int> none;
+  return plan_ ? plan_->equations : none;
+}
+
+ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
+                                              const std::vector<double>& parameters) {
+  ExplicitElimination result;
+  std::vector<char> known;
+  const std::vector<double> inputs = parameterInputs(model, parameters, &known);
+  const std::string key = selectionKey(full);
+  std::shared_ptr<const ExplicitEliminationPlan> plan = model.memo.find<ExplicitEliminationPlan>(key);
+  if (plan && !pivotsUsable(*plan, inputs)) {
+    plan = planExplicitElimination(model, full, parameters);  // for these parameters alone
+  } else if (!plan) {
+    if (model.memo.find<NoElimination>(key)) return result;
+    plan = planExplicitElimination(model, full, parameters);
+    if (plan) plan = model.memo.insert(key, plan);
+    else model.memo.insert(key, std::make_shared<const NoElimination>());
+  }
+  if (!plan) return result;
+  result.plan_ = plan;
+  result.tape_ = specializeTape(plan->tape, known, inputs, StorePolicy::Keep);
+  result.residualTape_ = specializeTape(plan->tape, known, inputs, StorePolicy::ForOutputsOnly);
+  result.residualVariables_ = result.residualTape_.storeTargets();
+  std::vector<int> equationOf(static_cast<std::size_t>(model.variableCount()), -1);
+  for (std::size_t k = 0; k < plan->variables.size(); ++k) equationOf[plan->variables[k]] = plan->equations[k];
+  for (int v : result.residualVariables_) result.residualEquations_.push_back(equationOf[v]);
+  result.xValues.assign(plan->xColumns.size(), 0.0);
+  result.accumulator.assign(static_cast<std::size_t>(plan->reduced.size), 0.0);
   return result;
 }
 
 void ExplicitElimination::reduceMatrix(const std::vector<double>& full, std::vector<double>& values) const {
+  const ExplicitEliminationPlan& p = *plan_;
+  const auto& [xStart, xColumns, pivotPosition] = std::tie(p.xStart, p.xColumns, p.pivotPosition);
+  const auto& [directStart, directPosition, directColumn] = std::tie(p.directStart, p.directPosition, p.directColumn);
+  const auto& [couplingStart, couplingPosition, couplingIndex] = std::tie(p.couplingStart, p.couplingPosition, p.couplingIndex);
+  const auto& [rowDirectStart, rowDirectPosition, rowDirectColumn] = std::tie(p.rowDirectStart, p.rowDirectPosition, p.rowDirectColumn);
+  const auto& [rowCouplingStart, rowCouplingPosition, rowCouplingIndex] = std::tie(p.rowCouplingStart, p.rowCouplingPosition, p.rowCouplingIndex);
+  const auto& [rowTargetStart, rowTargetColumn, rowTargetPosition] = std::tie(p.rowTargetStart, p.rowTargetColumn, p.rowTargetPosition);
   std::vector<double>& acc = accumulator;
-  const int eliminated = static_cast<int>(variables_.size());
-  for (int k = 0; k < eliminated; ++k) {
+  for (int k : p.neededRows) {
     for (int t = xStart[k]; t < xStart[k + 1]; ++t) acc[xColumns[t]] = 0.0;
     for (int d = directStart[k]; d < directStart[k + 1]; ++d) acc[directColumn[d]] += full[directPosition[d]];
     for (int q = couplingStart[k]; q < couplingStart[k + 1]; ++q) {
@@ -295,7 +388,7 @@ void ExplicitElimination::reduceMatrix(const std::vector<double>& full, std::vec
     const double a = full[pivotPosition[k]];
     for (int t = xStart[k]; t < xStart[k + 1]; ++t) xValues[t] = acc[xColumns[t]] / a;
   }
-  values.assign(reduced_.rowIndex.size(), 0.0);
+  values.assign(p.reduced.rowIndex.size(), 0.0);
   const int rows = static_cast<int>(rowTargetStart.size()) - 1;
   for (int i = 0; i < rows; ++i) {
     for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) acc[rowTargetColumn[t]] = 0.0;

@@ -32,7 +32,17 @@
 //    J_EE lower triangular in elimination order with the constant coefficients on its
 //    diagonal, so J_EE^-1 J_ER is one forward substitution. Newton on the reduced system is
 //    Newton on the full one with the eliminated equations satisfied exactly.
+//
+// Planning is the costly part (a symbolic substitution per eliminated unknown and a tape
+// build), and it depends on the model and the selection only, with one exception: a
+// pivot whose coefficient is zero at some parameter values. So the plan is made once per
+// selection, with the parameters left as tape inputs, and kept in the model's memo
+// (CompiledModel::memo) for every later run that arrives at the same selection; a run
+// checks the plan's pivots at its own parameters (a new plan, kept for that run alone, if
+// one is zero there) and specializes the plan's tape for its parameter values
+// (engine/compile/TapeSpecialization.h), which folds them in as the compiler cannot.
 
+#include <memory>
 #include <vector>
 
 #include "engine/compile/CompiledModel.h"
@@ -41,33 +51,18 @@
 
 namespace acausim {
 
-class ExplicitElimination {
- public:
-  /// True if some unknown was eliminated; otherwise the full layout should be used as is.
-  bool active() const { return !variables_.empty(); }
-  /// Eliminated variables (augmented indices) and the model equation solving each, in
-  /// evaluation order.
-  const std::vector<int>& variables() const { return variables_; }
-  const std::vector<int>& equations() const { return equations_; }
-  /// The integrator layout after elimination: unknownVariable etc. refer to the kept
-  /// unknowns, rows are the kept model equations (rowEquation) then the order reductions.
-  /// Only the integrator's view is filled in (unknowns, rows, CSC pattern, order
-  /// reductions); the selection, its levels and the Jacobian entries' positions stay with
-  /// the full layout the plan was made from.
-  const IntegratorLayout& reduced() const { return reduced_; }
-  /// Stores the eliminated variables into the work array's variable slots, then yields one
-  /// residual per kept model equation (outputs, in reduced row order).
-  const Tape& tape() const { return tape_; }
-
-  /// The reduced iteration matrix's CSC values (reduced().columnStart / rowIndex) from the
-  /// full one's (values in the full layout's CSC order).
-  void reduceMatrix(const std::vector<double>& full, std::vector<double>& reducedValues) const;
-
- private:
-  friend ExplicitElimination eliminateExplicitUnknowns(const CompiledModel&, const IntegratorLayout&, const std::vector<double>&);
-  std::vector<int> variables_, equations_;
-  IntegratorLayout reduced_;
-  Tape tape_;
+/// What the elimination of one state selection is, for any parameter values whose pivots
+/// are nonzero: immutable, shared by the runs of a model (CompiledModel::memo).
+struct ExplicitEliminationPlan {
+  // Eliminated variables (augmented indices) and the model equation solving each, in
+  // evaluation order.
+  std::vector<int> variables, equations;
+  // The integrator layout after elimination (see ExplicitElimination::reduced).
+  IntegratorLayout reduced;
+  // Stores the eliminated variables, then the kept residuals; reads the parameters.
+  Tape tape;
+  // Outputs: the coefficient (pivot) of each eliminated variable, from the parameters.
+  Tape pivotTape;
   // Schur complement program. X = J_EE^-1 J_ER row by row (row k: eliminated unknown k):
   // xColumns[xStart[k] .. xStart[k+1]) are its reduced columns.
   std::vector<int> xStart, xColumns;
@@ -75,18 +70,66 @@ class ExplicitElimination {
   // (directStart/directPosition/directColumn) and in earlier eliminated columns
   // (couplingStart/couplingPosition/couplingIndex).
   std::vector<int> pivotPosition;
+  // the rows of X that the reduced matrix needs (directly or through later rows), ascending
+  std::vector<int> neededRows;
   std::vector<int> directStart, directPosition, directColumn;
   std::vector<int> couplingStart, couplingPosition, couplingIndex;
   // per kept row: the same (entries in kept columns, couplings to eliminated unknowns)
   std::vector<int> rowDirectStart, rowDirectPosition, rowDirectColumn;
   std::vector<int> rowCouplingStart, rowCouplingPosition, rowCouplingIndex;
   std::vector<int> rowTargetStart, rowTargetColumn, rowTargetPosition;  // reduced row pattern -> CSC position
+};
+
+/// One run's elimination: a plan, its tape specialized for the run's parameters, and the
+/// scratch space of the Schur complement.
+class ExplicitElimination {
+ public:
+  /// True if some unknown was eliminated; otherwise the full layout should be used as is.
+  bool active() const { return plan_ != nullptr; }
+  /// Eliminated variables (augmented indices) and the model equation solving each, in
+  /// evaluation order.
+  const std::vector<int>& variables() const;
+  const std::vector<int>& equations() const;
+  /// The integrator layout after elimination: unknownVariable etc. refer to the kept
+  /// unknowns, rows are the kept model equations (rowEquation) then the order reductions.
+  /// Only the integrator's view is filled in (unknowns, rows, CSC pattern, order
+  /// reductions); the selection, its levels and the Jacobian entries' positions stay with
+  /// the full layout the plan was made from.
+  const IntegratorLayout& reduced() const { return plan_->reduced; }
+  /// Stores the eliminated variables into the work array's variable slots, then yields one
+  /// residual per kept model equation (outputs, in reduced row order). Specialized for the
+  /// run's parameter values.
+  const Tape& tape() const { return tape_; }
+  /// The same for the integrator's residual alone: only the eliminated variables that the
+  /// kept residuals read are computed (positions and velocities that only outputs read are
+  /// left out), and only those are stored (residualVariables, with the equation giving each).
+  const Tape& residualTape() const { return residualTape_; }
+  const std::vector<int>& residualVariables() const { return residualVariables_; }
+  const std::vector<int>& residualEquations() const { return residualEquations_; }
+  /// The shared plan (null if inactive).
+  const std::shared_ptr<const ExplicitEliminationPlan>& plan() const { return plan_; }
+
+  /// The reduced iteration matrix's CSC values (reduced().columnStart / rowIndex) from the
+  /// full one's (values in the full layout's CSC order).
+  void reduceMatrix(const std::vector<double>& full, std::vector<double>& reducedValues) const;
+
+ private:
+  friend ExplicitElimination eliminateExplicitUnknowns(const CompiledModel&, const IntegratorLayout&, const std::vector<double>&);
+  std::shared_ptr<const ExplicitEliminationPlan> plan_;
+  Tape tape_, residualTape_;
+  std::vector<int> residualVariables_, residualEquations_;
   mutable std::vector<double> xValues, accumulator;
 };
 
-/// Plans the elimination for one state selection. `parameters` are the run's parameter
-/// values (a coefficient that is zero at them is not used as a pivot).
+/// The elimination for one state selection at the run's parameter values: the model's
+/// memoized plan for that selection if its pivots are nonzero at `parameters`, else a
+/// fresh plan for them; its tape specialized for `parameters`.
 ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
                                               const std::vector<double>& parameters);
+
+/// Makes a plan (no memo): pivots must be nonzero at `parameters`. Null if nothing can be
+/// eliminated.
+std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const CompiledModel& model, const IntegratorLayout& full,
+                                                                       const std::vector<double>& parameters);
 
 }  // namespace acausim

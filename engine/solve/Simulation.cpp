@@ -13,6 +13,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/compile/TapeSpecialization.h"
 #include "engine/expr/Transform.h"
 #include "engine/model/ModelError.h"
 #include "engine/solve/Initialization.h"
@@ -72,6 +73,22 @@ struct Simulation::Impl {
   std::shared_ptr<const CompiledModel> model;
   std::vector<double> parameters;
   SimulationOptions options;
+  // The model's tapes specialized for this simulation's parameter values
+  // (engine/compile/TapeSpecialization.h): parameters folded in, dead terms gone.
+  struct RunTapes {
+    Tape residual, jacobian, output, crossing, condition, action;
+  } tapes;
+  void specializeTapes() {
+    std::vector<char> known(static_cast<std::size_t>(model->inputCount()), 0);
+    std::vector<double> values(known.size(), 0.0);
+    for (int p = 0; p < model->parameterCount(); ++p) {
+      known[model->parameterSlot(p)] = 1;
+      values[model->parameterSlot(p)] = parameters[p];
+    }
+    tapes = {specializeTape(model->residualTape, known, values), specializeTape(model->jacobianTape, known, values),
+             specializeTape(model->outputTape, known, values),   specializeTape(model->crossingTape, known, values),
+             specializeTape(model->conditionTape, known, values), specializeTape(model->actionTape, known, values)};
+  }
 
   // scratch: one work array per tape
   std::vector<double> residualWork, jacobianWork, outputWork;
@@ -81,7 +98,9 @@ struct Simulation::Impl {
   IntegratorLayout fullLayout, layout;
   ExplicitElimination elimination;
   bool eliminationEnabled = true;  // cleared for the rest of a run after a fallback
-  std::vector<double> eliminationWork, fullMatrixValues, reducedMatrixValues;
+  // eliminationWork: the elimination's full tape (every eliminated variable, for scatter);
+  // integratorWork: its residual tape (only what the kept residuals read).
+  std::vector<double> eliminationWork, integratorWork, fullMatrixValues, reducedMatrixValues;
   std::vector<std::vector<int>> colours;
 
   // SUNDIALS objects of the current integrator session
@@ -103,6 +122,7 @@ struct Simulation::Impl {
   // algebraic unknowns (reaction forces, dummy derivatives) are left out of its error test
   // and their interpolation between steps can be poor.
   double stopTime = INFINITY;
+  bool stepOntoOutputs = true;  // from options.outputStepping and the current layout (setLayout)
   void setStopTime(double t) {
     stopTime = t;
     if (ida) check(IDASetStopTime(ida, std::min(stopTime, options.endTime)), "IDASetStopTime");
@@ -157,12 +177,21 @@ struct Simulation::Impl {
     if (elimination.active()) {
       layout = elimination.reduced();
       elimination.tape().initializeWork(eliminationWork);
-      setCommonInputs(eliminationWork, 0.0);
-      model->loadDiscreteState(eliminationWork, discrete);
-      copyVariables(residualWork, eliminationWork);
+      elimination.residualTape().initializeWork(integratorWork);
+      for (std::vector<double>* w : {&eliminationWork, &integratorWork}) {
+        setCommonInputs(*w, 0.0);
+        model->loadDiscreteState(*w, discrete);
+        copyVariables(residualWork, *w);
+      }
     } else {
       layout = fullLayout;
       eliminationWork.clear();
+      integratorWork.clear();
+    }
+    stepOntoOutputs = options.outputStepping == OutputStepping::StepOnto;
+    if (options.outputStepping == OutputStepping::Automatic) {
+      stepOntoOutputs = model->relationCount() > 0;
+      for (int i = 0; i < layout.size && !stepOntoOutputs; ++i) stepOntoOutputs = !layout.unknownIsDifferential[i];
     }
   }
 
@@ -172,8 +201,8 @@ struct Simulation::Impl {
   }
 
   int residual(double t, const double* yy, const double* yyp, double* r) {
-    const Tape& tape = elimination.active() ? elimination.tape() : model->residualTape;
-    std::vector<double>& work = elimination.active() ? eliminationWork : residualWork;
+    const Tape& tape = elimination.active() ? elimination.residualTape() : tapes.residual;
+    std::vector<double>& work = elimination.active() ? integratorWork : residualWork;
     scatterUnknowns(work, t, yy, yyp);
     tape.evaluate(work.data());
     tape.gatherOutputs(work.data(), r);
@@ -188,13 +217,19 @@ struct Simulation::Impl {
         return 1;  // recoverable: IDA retries with a smaller step
       }
     if (elimination.active()) {
-      const std::vector<int>& eliminated = elimination.variables();
-      for (std::size_t k = 0; k < eliminated.size(); ++k)
-        if (!std::isfinite(work[eliminated[k]])) {
-          nonFiniteEquation = elimination.equations()[k];
-          nonFiniteTime = t;
-          return 1;
-        }
+      // The eliminated variables the residuals read (a NaN can vanish in min, max or a
+      // branch before it reaches a residual); one sum first, the culprit only if it is not
+      // finite (x * 0 is NaN for x = NaN or infinite).
+      const std::vector<int>& checked = elimination.residualVariables();
+      double sum = 0.0;
+      for (int v : checked) sum += work[v] * 0.0;
+      if (!std::isfinite(sum))
+        for (std::size_t k = 0; k < checked.size(); ++k)
+          if (!std::isfinite(work[checked[k]])) {
+            nonFiniteEquation = elimination.residualEquations()[k];
+            nonFiniteTime = t;
+            return 1;
+          }
     }
     return 0;
   }
@@ -212,8 +247,8 @@ struct Simulation::Impl {
 
   void symbolicJacobian(double t, double cj, const double* yy, const double* yyp, SUNMatrix J) {
     scatter(jacobianWork, t, yy, yyp);
-    model->jacobianTape.evaluate(jacobianWork.data());
-    model->jacobianTape.gatherOutputs(jacobianWork.data(), jacobianValues.data());
+    tapes.jacobian.evaluate(jacobianWork.data());
+    tapes.jacobian.gatherOutputs(jacobianWork.data(), jacobianValues.data());
     fullIterationMatrix(cj, fullMatrixValues);
     const std::vector<double>* values = &fullMatrixValues;
     if (elimination.active()) {
@@ -331,11 +366,18 @@ struct Simulation::Impl {
   // Starts an integrator session at time t from the augmented values in residualWork.
   void startIntegrator(double t) {
     freeIntegrator();
-    if (elimination.active()) copyVariables(residualWork, eliminationWork);
+    if (elimination.active()) {
+      copyVariables(residualWork, eliminationWork);
+      copyVariables(residualWork, integratorWork);
+    }
     const int n = layout.size;
     check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
     y = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
     yp = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
+    // Fused vector operations (one pass for IDA's linear combinations instead of a chain of
+    // N_VLinearSum calls); IDA's internal vectors are cloned from y and inherit them.
+    check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+    check(N_VEnableFusedOps_Serial(yp, SUNTRUE), "N_VEnableFusedOps_Serial");
     id = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
     atol = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
     scratchY = checkPointer(N_VNew_Serial(n, context), "N_VNew_Serial");
@@ -406,8 +448,25 @@ struct Simulation::Impl {
       check(IDAGetDky(ida, t, 1, scratchYp), "IDAGetDky");
       scatter(outputWork, t, N_VGetArrayPointer(scratchY), N_VGetArrayPointer(scratchYp));
     }
-    model->outputTape.evaluate(outputWork.data());
-    model->outputTape.gatherOutputs(outputWork.data(), outputValues.data());
+    // The integrator's residual computes only the eliminated variables that the kept
+    // equations read (ExplicitElimination::residualTape); the others (positions,
+    // velocities, quantities only outputs read) are checked here, where they are computed.
+    if (elimination.active()) {
+      const std::vector<int>& eliminated = elimination.variables();
+      double sum = 0.0;
+      for (int v : eliminated) sum += outputWork[v] * 0.0;
+      if (!std::isfinite(sum))
+        for (std::size_t k = 0; k < eliminated.size(); ++k)
+          if (!std::isfinite(outputWork[eliminated[k]])) {
+            const FlatEquation& e = model->system.equations[elimination.equations()[k]];
+            throw SimulationError("at t = " + std::to_string(t) + " the equation in '" + (e.component.empty() ? "(model)" : e.component) +
+                                  "' that gives " + model->system.variables[eliminated[k]].name +
+                                  " yields a value that is not a number (NaN or infinite): " + e.description +
+                                  "\nResults up to the previous output row were kept.");
+          }
+    }
+    tapes.output.evaluate(outputWork.data());
+    tapes.output.gatherOutputs(outputWork.data(), outputValues.data());
     for (std::size_t k = 0; k < outputValues.size(); ++k)
       if (!std::isfinite(outputValues[k]))
         throw SimulationError("the output '" + model->outputs[k].name + "' is not a finite number at t = " + std::to_string(t));
@@ -474,6 +533,7 @@ struct Simulation::Impl {
   std::vector<std::vector<double>*> workArrays() {
     std::vector<std::vector<double>*> all{&residualWork, &jacobianWork, &outputWork, &crossingWork, &conditionWork, &actionWork};
     if (!eliminationWork.empty()) all.push_back(&eliminationWork);
+    if (!integratorWork.empty()) all.push_back(&integratorWork);
     return all;
   }
   void loadDiscreteEverywhere() {
@@ -487,8 +547,8 @@ struct Simulation::Impl {
     auto* self = static_cast<Impl*>(user);
     try {
       self->scatter(self->crossingWork, t, N_VGetArrayPointer(yy), N_VGetArrayPointer(yyp));
-      self->model->crossingTape.evaluate(self->crossingWork.data());
-      self->model->crossingTape.gatherOutputs(self->crossingWork.data(), g);
+      self->tapes.crossing.evaluate(self->crossingWork.data());
+      self->tapes.crossing.gatherOutputs(self->crossingWork.data(), g);
       return 0;
     } catch (const std::exception& e) {
       self->callbackError = e.what();
@@ -524,7 +584,7 @@ struct Simulation::Impl {
   }
   void updateStopTime(double) {
     double stop = nextClockTime();
-    if (options.stopAtOutputTimes && outputIndex >= 0) stop = std::min(stop, outputTime(outputIndex));
+    if (stepOntoOutputs && outputIndex >= 0) stop = std::min(stop, outputTime(outputIndex));
     setStopTime(stop);
   }
 
@@ -627,10 +687,10 @@ struct Simulation::Impl {
           logEvent(t, model->events.samples[k].text + " ticked");
         }
     // Conditions before the instant: with the clocks and initial() not yet active.
-    if (conditionPre.size() != model->conditionTape.outputs().size()) {
+    if (conditionPre.size() != tapes.condition.outputs().size()) {
       std::vector<double> samples = discrete.samples;
       std::fill(discrete.samples.begin(), discrete.samples.end(), 0.0);
-      conditionPre = evaluateEventTape(model->conditionTape, conditionWork, t);
+      conditionPre = evaluateEventTape(tapes.condition, conditionWork, t);
       discrete.samples = samples;
     }
     discrete.initial = initialEvent ? 1.0 : 0.0;
@@ -644,8 +704,8 @@ struct Simulation::Impl {
         throw SimulationError("event iteration at t = " + std::to_string(t) + " did not settle after " + std::to_string(limit) +
                               " rounds; what changed:" + which);
       }
-      const std::vector<double> conditions = evaluateEventTape(model->conditionTape, conditionWork, t);
-      const std::vector<double> values = evaluateEventTape(model->actionTape, actionWork, t);
+      const std::vector<double> conditions = evaluateEventTape(tapes.condition, conditionWork, t);
+      const std::vector<double> values = evaluateEventTape(tapes.action, actionWork, t);
       std::vector<double> nextDiscretes = discrete.discretes;
       bool changed = false;
       std::size_t branchIndex = 0, actionIndex = 0;
@@ -701,7 +761,7 @@ struct Simulation::Impl {
       // Relations that did not cross are re-evaluated at the new point.
       bool modesChanged = false;
       if (relations > 0) {
-        const std::vector<double> g = evaluateEventTape(model->crossingTape, crossingWork, t);
+        const std::vector<double> g = evaluateEventTape(tapes.crossing, crossingWork, t);
         for (int k = 0; k < relations; ++k) {
           if (crossed[k] || std::fabs(g[k]) < 1e-13) continue;
           const double value = relationHolds(model->events.relations[k].operation, g[k]) ? 1.0 : 0.0;
@@ -726,7 +786,7 @@ struct Simulation::Impl {
     discrete.preVariables = currentVariables();
     discrete.preDiscretes = discrete.discretes;
     loadDiscreteEverywhere();
-    conditionPre = evaluateEventTape(model->conditionTape, conditionWork, t);
+    conditionPre = evaluateEventTape(tapes.condition, conditionWork, t);
     ++accumulated.events;
     if (!initialEvent || terminated) emitRow(t, sink, false);  // the row just after the event
   }
@@ -753,14 +813,15 @@ struct Simulation::Impl {
   void jacobianAtCurrentPoint(double t) {
     copyVariables(residualWork, jacobianWork);
     setCommonInputs(jacobianWork, t);
-    model->jacobianTape.evaluate(jacobianWork.data());
-    model->jacobianTape.gatherOutputs(jacobianWork.data(), jacobianValues.data());
+    tapes.jacobian.evaluate(jacobianWork.data());
+    tapes.jacobian.gatherOutputs(jacobianWork.data(), jacobianValues.data());
   }
 };
 
 Simulation::Simulation(std::shared_ptr<const CompiledModel> model, const ParameterValues& parameters) : impl_(std::make_unique<Impl>()) {
   impl_->model = std::move(model);
   impl_->parameters = parameters.evaluate();
+  impl_->specializeTapes();
 }
 
 Simulation::~Simulation() = default;
@@ -786,12 +847,12 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     ~EndGuard() { sink.end(); }
   } guard{sink};
 
-  model.residualTape.initializeWork(s.residualWork);
-  model.jacobianTape.initializeWork(s.jacobianWork);
-  model.outputTape.initializeWork(s.outputWork);
-  model.crossingTape.initializeWork(s.crossingWork);
-  model.conditionTape.initializeWork(s.conditionWork);
-  model.actionTape.initializeWork(s.actionWork);
+  s.tapes.residual.initializeWork(s.residualWork);
+  s.tapes.jacobian.initializeWork(s.jacobianWork);
+  s.tapes.output.initializeWork(s.outputWork);
+  s.tapes.crossing.initializeWork(s.crossingWork);
+  s.tapes.condition.initializeWork(s.conditionWork);
+  s.tapes.action.initializeWork(s.actionWork);
   s.jacobianValues.assign(model.jacobian.size(), 0.0);
   s.outputValues.assign(model.outputs.size(), 0.0);
   for (auto* w : s.workArrays()) s.setCommonInputs(*w, options.startTime);

@@ -25,6 +25,26 @@ namespace acausim {
 enum class LinearSolverKind { Klu, Dense };
 enum class JacobianKind { Symbolic, FiniteDifference };
 
+/// Where output rows come from. IDA's interpolant between steps is as accurate as its
+/// steps for the unknowns its error test controls, but it leaves algebraic unknowns
+/// (reaction forces kept in the integrator, dummy derivatives) out of that test, and their
+/// interpolation between steps can be poor; stepping onto every output instant makes each
+/// row a solution point, at the cost of shorter steps and more Jacobians (each forced stop
+/// changes the step size, and IDA re-evaluates the iteration matrix when cj moves).
+enum class OutputStepping {
+  /// Step onto output instants while the integrator carries algebraic unknowns, or the
+  /// model has event relations. With neither (every algebraic unknown eliminated
+  /// explicitly, engine/solve/ExplicitElimination.h) the rows are computed from the
+  /// interpolated states, so nothing is lost by interpolating. Models with relations keep
+  /// the output stops because IDA's root finding does not see a crossing function that
+  /// starts an integrator session at zero and leaves it on the wrong side (a sliding mode,
+  /// test Events.ChatteringEndsWithAClearError): whether such a mode is caught depends on
+  /// where the steps fall, and the event models were validated with the stops.
+  Automatic,
+  StepOnto,     // always step exactly onto every output instant
+  Interpolate,  // never: rows are interpolated between the integrator's own steps
+};
+
 struct SimulationOptions {
   double startTime = 0.0;       // s
   double endTime = 1.0;         // s
@@ -39,9 +59,7 @@ struct SimulationOptions {
   /// Take explicitly solvable algebraic unknowns out of the integrator
   /// (engine/solve/ExplicitElimination.h); off integrates every unknown.
   bool explicitElimination = true;
-  /// Step exactly onto every output instant (accurate algebraic outputs); if false, output
-  /// rows are interpolated between the integrator's own steps (fewer steps).
-  bool stopAtOutputTimes = true;
+  OutputStepping outputStepping = OutputStepping::Automatic;
   double reselectionThreshold = 0.1;  // re-select when a level's quality falls below this
   /// Called after each output row with the simulated time (for progress displays).
   std::function<void(double time)> progress;

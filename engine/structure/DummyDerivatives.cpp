@@ -173,13 +173,20 @@ ColumnChoice chooseColumnsStructurally(const StructuralSystem& system, const std
 }
 
 // The level's Jacobian block; returns false if any entry is not finite.
-bool buildMatrix(const std::vector<int>& equations, const std::vector<int>& candidates,
-                 const JacobianEntry& jacobian, DenseMatrix& matrix) {
+// The numeric matrix d equations / d candidates. Only the structural nonzeros (a candidate
+// in the equation's incidence) are asked of the callback; every other entry is zero, and a
+// level can have hundreds of rows and columns with a few nonzeros in each row.
+bool buildMatrix(const StructuralSystem& system, const std::vector<int>& equations, const std::vector<int>& candidates,
+                 const JacobianEntry& jacobian, DenseMatrix& matrix, std::vector<int>& columnOf) {
   matrix.assign(equations.size(), std::vector<double>(candidates.size(), 0.0));
+  columnOf.assign(static_cast<std::size_t>(system.variableCount()), -1);
+  for (std::size_t c = 0; c < candidates.size(); ++c) columnOf[candidates[c]] = static_cast<int>(c);
   bool finite = true;
   for (std::size_t r = 0; r < equations.size(); ++r) {
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      matrix[r][c] = jacobian(equations[r], candidates[c]);
+    for (int v : system.incidence[equations[r]]) {
+      const int c = columnOf[v];
+      if (c < 0) continue;
+      matrix[r][c] = jacobian(equations[r], v);
       if (!std::isfinite(matrix[r][c])) finite = false;
     }
   }
@@ -241,6 +248,7 @@ DummySelection selectDummyDerivatives(const StructuralSystem& system,
   std::vector<int> previousChosen;
   bool first = true;
   DenseMatrix matrix;
+  std::vector<int> columnOf;
   while (true) {
     // Rows: the equations one differentiation below. Since d(dg/dt)/d(dz/dt) = dg/dz, the
     // Jacobian of the differentiated equations with respect to the derivatives equals
@@ -277,7 +285,7 @@ DummySelection selectDummyDerivatives(const StructuralSystem& system,
 
     const int levelIndex = static_cast<int>(selection.levels.size());
     ColumnChoice choice;
-    if (buildMatrix(rows, columns, jacobian, matrix)) {
+    if (buildMatrix(system, rows, columns, jacobian, matrix, columnOf)) {
       choice = chooseColumnsNumerically(matrix, keys);
     } else {
       choice = chooseColumnsStructurally(system, rows, columns, keys);
@@ -324,8 +332,9 @@ std::vector<double> selectionQuality(const StructuralSystem& system, const Dummy
   std::vector<double> quality;
   quality.reserve(current.levels.size());
   DenseMatrix matrix;
+  std::vector<int> columnOf;
   for (const DummyLevel& level : current.levels) {
-    if (!buildMatrix(level.equations, level.candidates, jacobian, matrix)) {
+    if (!buildMatrix(system, level.equations, level.candidates, jacobian, matrix, columnOf)) {
       quality.push_back(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
