@@ -40,6 +40,8 @@ struct TapeInstruction {
 class Tape;
 enum class StorePolicy;
 Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values, StorePolicy stores);
+std::vector<Tape> specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values,
+                                 const std::vector<StorePolicy>& policies);
 
 class Tape {
  public:
@@ -67,7 +69,7 @@ class Tape {
 
  private:
   friend class TapeBuilder;
-  friend Tape specializeTape(const Tape&, const std::vector<char>&, const std::vector<double>&, StorePolicy);
+  friend std::vector<Tape> specializeTape(const Tape&, const std::vector<char>&, const std::vector<double>&, const std::vector<StorePolicy>&);
   int inputCount_ = 0;
   int firstInstructionSlot_ = 0;
   std::vector<double> constants_;

@@ -118,7 +118,8 @@ class Specializer {
 
 }  // namespace
 
-Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values, StorePolicy storePolicy) {
+std::vector<Tape> specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values,
+                                 const std::vector<StorePolicy>& policies) {
   const int inputs = tape.inputCount_;
   if (static_cast<int>(known.size()) != inputs || static_cast<int>(values.size()) != inputs)
     throw std::logic_error("specializeTape: known and values must have one entry per tape input");
@@ -136,105 +137,115 @@ Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std:
     reference[tape.firstInstructionSlot_ + k] =
         s.make(i.operation, arity > 0 ? reference[i.a] : 0, arity > 1 ? reference[i.b] : 0, arity > 2 ? reference[i.c] : 0);
   }
-  std::vector<Tape::Store> stores;  // source as a reference
+  std::vector<Tape::Store> mappedStores;  // source as a reference
   for (const Tape::Store& old : tape.stores_) {
     if (known[old.target]) throw std::logic_error("specializeTape: a store into a known input");
-    stores.push_back({reference[old.source], old.target});
+    mappedStores.push_back({reference[old.source], old.target});
   }
 
-  // Dead-code elimination: live from the outputs and the stores' sources, backwards, with
-  // use counts for the fusion below.
-  const int built = static_cast<int>(s.instructions_.size());
-  std::vector<int> uses(static_cast<std::size_t>(built), 0);
-  std::vector<char> live(static_cast<std::size_t>(built), 0), constantUsed(s.constants_.size(), 0);
-  auto mark = [&](int ref) {
-    if (ref >= kInstructionBase) {
-      live[ref - kInstructionBase] = 1;
-      ++uses[ref - kInstructionBase];
-    } else if (ref >= kConstantBase) {
-      constantUsed[ref - kConstantBase] = 1;
-    }
-  };
-  for (int slot : tape.outputs_) mark(reference[slot]);
-  if (storePolicy == StorePolicy::Keep)
-    for (const Tape::Store& st : stores) mark(st.source);
-  for (int j = built - 1; j >= 0; --j) {
-    if (!live[j]) continue;
-    const TapeInstruction& i = s.instructions_[j];
-    const int arity = operationArity(i.operation);
-    if (arity > 0) mark(i.a);
-    if (arity > 1) mark(i.b);
-    if (arity > 2) mark(i.c);
-  }
-  if (storePolicy == StorePolicy::ForOutputsOnly) {
-    // keep the stores of values that are computed anyway (a store's use keeps its product
-    // out of the fusion below, as it must: the stored slot has to hold the product)
-    std::vector<Tape::Store> kept;
-    for (const Tape::Store& st : stores)
-      if (st.source < kInstructionBase || live[st.source - kInstructionBase]) {
-        kept.push_back(st);
-        mark(st.source);
+  auto finish = [&](StorePolicy policy, std::vector<Tape::Store> stores) {
+    // Dead-code elimination: live from the outputs and the stores' sources, backwards, with
+    // use counts for the fusion below.
+    std::vector<TapeInstruction> ins = s.instructions_;  // the fusion rewrites them
+    const int built = static_cast<int>(ins.size());
+    std::vector<int> uses(static_cast<std::size_t>(built), 0);
+    std::vector<char> live(static_cast<std::size_t>(built), 0), constantUsed(s.constants_.size(), 0);
+    auto mark = [&](int ref) {
+      if (ref >= kInstructionBase) {
+        live[ref - kInstructionBase] = 1;
+        ++uses[ref - kInstructionBase];
+      } else if (ref >= kConstantBase) {
+        constantUsed[ref - kConstantBase] = 1;
       }
-    stores = std::move(kept);
-  }
-
-  // Fusion: a product used once, by an add or a subtract, joins it (a * b + c, a * b - c,
-  // c - a * b): one dispatch instead of two, and the same two roundings.
-  auto singleProduct = [&](int ref) {
-    if (ref < kInstructionBase) return -1;
-    const int j = ref - kInstructionBase;
-    return s.instructions_[j].operation == Operation::Multiply && uses[j] == 1 ? j : -1;
-  };
-  for (int j = 0; j < built; ++j) {
-    if (!live[j]) continue;
-    TapeInstruction& i = s.instructions_[j];
-    if (i.operation != Operation::Add && i.operation != Operation::Subtract) continue;
-    int product = singleProduct(i.a), other = i.b;
-    Operation fused = i.operation == Operation::Add ? Operation::MultiplyAdd : Operation::MultiplySubtract;
-    if (product < 0) {
-      product = singleProduct(i.b);
-      other = i.a;
-      fused = i.operation == Operation::Add ? Operation::MultiplyAdd : Operation::NegatedMultiplyAdd;
+    };
+    for (int slot : tape.outputs_) mark(reference[slot]);
+    if (policy == StorePolicy::Keep)
+      for (const Tape::Store& st : stores) mark(st.source);
+    for (int j = built - 1; j >= 0; --j) {
+      if (!live[j]) continue;
+      const TapeInstruction& i = ins[j];
+      const int arity = operationArity(i.operation);
+      if (arity > 0) mark(i.a);
+      if (arity > 1) mark(i.b);
+      if (arity > 2) mark(i.c);
     }
-    if (product < 0) continue;
-    const TapeInstruction& m = s.instructions_[product];
-    i = {fused, m.a, m.b, other};
-    live[product] = 0;
-  }
-
-  Tape result;
-  result.inputCount_ = inputs;
-  std::vector<int> constantIndex(s.constants_.size(), -1);
-  for (std::size_t k = 0; k < s.constants_.size(); ++k)
-    if (constantUsed[k]) {
-      constantIndex[k] = static_cast<int>(result.constants_.size());
-      result.constants_.push_back(s.constants_[k]);
+    if (policy == StorePolicy::ForOutputsOnly) {
+      // keep the stores of values that are computed anyway (a store's use keeps its product
+      // out of the fusion below, as it must: the stored slot has to hold the product)
+      std::vector<Tape::Store> kept;
+      for (const Tape::Store& st : stores)
+        if (st.source < kInstructionBase || live[st.source - kInstructionBase]) {
+          kept.push_back(st);
+          mark(st.source);
+        }
+      stores = std::move(kept);
     }
-  result.firstInstructionSlot_ = inputs + static_cast<int>(result.constants_.size());
-  std::vector<int> instructionIndex(static_cast<std::size_t>(built), -1);
-  std::vector<int> keptBefore(static_cast<std::size_t>(built) + 1, 0);  // live instructions among the first j
-  for (int j = 0; j < built; ++j) {
-    keptBefore[j + 1] = keptBefore[j] + (live[j] ? 1 : 0);
-    if (live[j]) instructionIndex[j] = keptBefore[j];
-  }
-  auto slot = [&](int ref) {
-    if (ref >= kInstructionBase) return result.firstInstructionSlot_ + instructionIndex[ref - kInstructionBase];
-    if (ref >= kConstantBase) return inputs + constantIndex[ref - kConstantBase];
-    return ref;
+
+    // Fusion: a product used once, by an add or a subtract, joins it (a * b + c, a * b - c,
+    // c - a * b): one dispatch instead of two, and the same two roundings.
+    auto singleProduct = [&](int ref) {
+      if (ref < kInstructionBase) return -1;
+      const int j = ref - kInstructionBase;
+      return ins[j].operation == Operation::Multiply && uses[j] == 1 ? j : -1;
+    };
+    for (int j = 0; j < built; ++j) {
+      if (!live[j]) continue;
+      TapeInstruction& i = ins[j];
+      if (i.operation != Operation::Add && i.operation != Operation::Subtract) continue;
+      int product = singleProduct(i.a), other = i.b;
+      Operation fused = i.operation == Operation::Add ? Operation::MultiplyAdd : Operation::MultiplySubtract;
+      if (product < 0) {
+        product = singleProduct(i.b);
+        other = i.a;
+        fused = i.operation == Operation::Add ? Operation::MultiplyAdd : Operation::NegatedMultiplyAdd;
+      }
+      if (product < 0) continue;
+      const TapeInstruction& m = ins[product];
+      i = {fused, m.a, m.b, other};
+      live[product] = 0;
+    }
+
+    Tape result;
+    result.inputCount_ = inputs;
+    std::vector<int> constantIndex(s.constants_.size(), -1);
+    for (std::size_t k = 0; k < s.constants_.size(); ++k)
+      if (constantUsed[k]) {
+        constantIndex[k] = static_cast<int>(result.constants_.size());
+        result.constants_.push_back(s.constants_[k]);
+      }
+    result.firstInstructionSlot_ = inputs + static_cast<int>(result.constants_.size());
+    std::vector<int> instructionIndex(static_cast<std::size_t>(built), -1);
+    std::vector<int> keptBefore(static_cast<std::size_t>(built) + 1, 0);  // live instructions among the first j
+    for (int j = 0; j < built; ++j) {
+      keptBefore[j + 1] = keptBefore[j] + (live[j] ? 1 : 0);
+      if (live[j]) instructionIndex[j] = keptBefore[j];
+    }
+    auto slot = [&](int ref) {
+      if (ref >= kInstructionBase) return result.firstInstructionSlot_ + instructionIndex[ref - kInstructionBase];
+      if (ref >= kConstantBase) return inputs + constantIndex[ref - kConstantBase];
+      return ref;
+    };
+    result.instructions_.reserve(static_cast<std::size_t>(keptBefore[built]));
+    for (int j = 0; j < built; ++j) {
+      if (!live[j]) continue;
+      TapeInstruction i = ins[j];
+      const int arity = operationArity(i.operation);
+      i.a = arity > 0 ? slot(i.a) : 0;
+      i.b = arity > 1 ? slot(i.b) : 0;
+      i.c = arity > 2 ? slot(i.c) : 0;
+      result.instructions_.push_back(i);
+    }
+    for (int old : tape.outputs_) result.outputs_.push_back(slot(reference[old]));
+    for (const Tape::Store& st : stores) result.stores_.push_back({slot(st.source), st.target});
+    return result;
   };
-  result.instructions_.reserve(static_cast<std::size_t>(keptBefore[built]));
-  for (int j = 0; j < built; ++j) {
-    if (!live[j]) continue;
-    TapeInstruction i = s.instructions_[j];
-    const int arity = operationArity(i.operation);
-    i.a = arity > 0 ? slot(i.a) : 0;
-    i.b = arity > 1 ? slot(i.b) : 0;
-    i.c = arity > 2 ? slot(i.c) : 0;
-    result.instructions_.push_back(i);
-  }
-  for (int old : tape.outputs_) result.outputs_.push_back(slot(reference[old]));
-  for (const Tape::Store& st : stores) result.stores_.push_back({slot(st.source), st.target});
-  return result;
+  std::vector<Tape> results;
+  for (StorePolicy policy : policies) results.push_back(finish(policy, mappedStores));
+  return results;
+}
+
+Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values, StorePolicy storePolicy) {
+  return std::move(specializeTape(tape, known, values, std::vector<StorePolicy>{storePolicy}).front());
 }
 
 }  // namespace acausim

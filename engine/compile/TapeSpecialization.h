@@ -49,4 +49,8 @@ enum class StorePolicy {
 Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values,
                     StorePolicy stores = StorePolicy::Keep);
 
+/// One specialized tape per policy, from one pass of folding (the costly part).
+std::vector<Tape> specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values,
+                                 const std::vector<StorePolicy>& policies);
+
 }  // namespace acausim

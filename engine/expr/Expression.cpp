@@ -1,6 +1,7 @@
 #include "engine/expr/Expression.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -132,7 +133,15 @@ bool simplify(Operation op, const std::vector<Expression>& a, Expression& out) {
 }  // namespace
 
 const char* operationName(Operation operation) { return info(operation).name; }
-int operationArity(Operation operation) { return info(operation).arity; }
+int operationArity(Operation operation) {
+  // a table: the tape specializer and builder ask for every instruction
+  static const auto table = [] {
+    std::array<std::int8_t, 256> t{};
+    for (int k = 0; k < 256; ++k) t[k] = static_cast<std::int8_t>(info(static_cast<Operation>(k)).arity);
+    return t;
+  }();
+  return table[static_cast<std::uint8_t>(operation)];
+}
 bool isRelation(Operation operation) {
   return operation == Operation::Less || operation == Operation::LessEqual || operation == Operation::Greater ||
          operation == Operation::GreaterEqual;

@@ -357,8 +357,9 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   }
   if (!plan) return result;
   result.plan_ = plan;
-  result.tape_ = specializeTape(plan->tape, known, inputs, StorePolicy::Keep);
-  result.residualTape_ = specializeTape(plan->tape, known, inputs, StorePolicy::ForOutputsOnly);
+  std::vector<Tape> tapes = specializeTape(plan->tape, known, inputs, {StorePolicy::Keep, StorePolicy::ForOutputsOnly});
+  result.tape_ = std::move(tapes[0]);
+  result.residualTape_ = std::move(tapes[1]);
   result.residualVariables_ = result.residualTape_.storeTargets();
   std::vector<int> equationOf(static_cast<std::size_t>(model.variableCount()), -1);
   for (std::size_t k = 0; k < plan->variables.size(); ++k) equationOf[plan->variables[k]] = plan->equations[k];

@@ -37,10 +37,13 @@ bool hasConstantDeterminant(const CompiledModel& model, const structure::DummyLe
   };
   structure::StructuralSystem pattern;
   for (std::size_t c = 0; c < level.chosen.size(); ++c) pattern.addVariable();
+  std::vector<int> chosenIndex(static_cast<std::size_t>(n), -1);
+  for (std::size_t c = 0; c < level.chosen.size(); ++c) chosenIndex[level.chosen[c]] = static_cast<int>(c);
   for (int e : level.equations) {
-    std::vector<int> columns;
-    for (std::size_t c = 0; c < level.chosen.size(); ++c)
-      if (entry(e, level.chosen[c])) columns.push_back(static_cast<int>(c));
+    std::vector<int> columns;  // the chosen variables in the equation's incidence with a nonzero entry
+    for (int v : model.structure.incidence[e])
+      if (chosenIndex[v] >= 0 && entry(e, v)) columns.push_back(chosenIndex[v]);
+    std::sort(columns.begin(), columns.end());
     pattern.addEquation(std::move(columns));
   }
   const structure::Matching matching =

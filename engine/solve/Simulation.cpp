@@ -85,9 +85,26 @@ struct Simulation::Impl {
       known[model->parameterSlot(p)] = 1;
       values[model->parameterSlot(p)] = parameters[p];
     }
-    tapes = {specializeTape(model->residualTape, known, values), specializeTape(model->jacobianTape, known, values),
+    // The model's residual tape is needed only without an explicit elimination
+    // (ensureModelResidualTape).
+    tapes = {Tape{}, specializeTape(model->jacobianTape, known, values),
              specializeTape(model->outputTape, known, values),   specializeTape(model->crossingTape, known, values),
              specializeTape(model->conditionTape, known, values), specializeTape(model->actionTape, known, values)};
+    knownInputs = std::move(known);
+    parameterInputs = std::move(values);
+    residualTapeReady = false;
+  }
+  std::vector<char> knownInputs;
+  std::vector<double> parameterInputs;
+  bool residualTapeReady = false;
+  // Specializes the model's residual tape on first use; residualWork keeps its inputs.
+  void ensureModelResidualTape() {
+    if (residualTapeReady) return;
+    tapes.residual = specializeTape(model->residualTape, knownInputs, parameterInputs);
+    const std::vector<double> inputs(residualWork.begin(), residualWork.begin() + model->inputCount());
+    tapes.residual.initializeWork(residualWork);
+    std::copy(inputs.begin(), inputs.end(), residualWork.begin());
+    residualTapeReady = true;
   }
 
   // scratch: one work array per tape
@@ -184,6 +201,7 @@ struct Simulation::Impl {
         copyVariables(residualWork, *w);
       }
     } else {
+      ensureModelResidualTape();
       layout = fullLayout;
       eliminationWork.clear();
       integratorWork.clear();
@@ -847,7 +865,10 @@ SimulationReport Simulation::run(const SimulationOptions& options, ResultSink& s
     ~EndGuard() { sink.end(); }
   } guard{sink};
 
-  s.tapes.residual.initializeWork(s.residualWork);
+  // residualWork holds the augmented values; it is the residual tape's work array once that
+  // tape is needed (ensureModelResidualTape)
+  if (s.residualTapeReady) s.tapes.residual.initializeWork(s.residualWork);
+  else s.residualWork.assign(static_cast<std::size_t>(model.inputCount()), 0.0);
   s.tapes.jacobian.initializeWork(s.jacobianWork);
   s.tapes.output.initializeWork(s.outputWork);
   s.tapes.crossing.initializeWork(s.crossingWork);
