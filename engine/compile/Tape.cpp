@@ -25,23 +25,85 @@ TapeBuilder::TapeBuilder(int inputCount, InputSlot inputSlot)
 
 void Tape::evaluate(double* w) const {
   double* out = w + firstInstructionSlot_;
-  for (const TapeInstruction& i : instructions_) {
-    double r;
-    switch (i.operation) {
-      case Operation::Add: r = w[i.a] + w[i.b]; break;
-      case Operation::Subtract: r = w[i.a] - w[i.b]; break;
-      case Operation::Multiply: r = w[i.a] * w[i.b]; break;
-      case Operation::Divide: r = w[i.a] / w[i.b]; break;
-      case Operation::Negate: r = -w[i.a]; break;
-      case Operation::MultiplyAdd: r = w[i.a] * w[i.b] + w[i.c]; break;
-      case Operation::MultiplySubtract: r = w[i.a] * w[i.b] - w[i.c]; break;
-      case Operation::NegatedMultiplyAdd: r = w[i.c] - w[i.a] * w[i.b]; break;
-      case Operation::Sin: r = std::sin(w[i.a]); break;
-      case Operation::Cos: r = std::cos(w[i.a]); break;
-      default: r = applyOperation(i.operation, w[i.a], w[i.b], w[i.c]); break;
+  const TapeInstruction* ip = instructions_.data();
+  const TapeInstruction* const end = ip + instructions_.size();
+#if defined(__GNUC__)
+  // Direct threading (GCC's labels as values): each handler jumps straight to the next
+  // instruction's handler, so there is no bounds check, and one indirect jump per handler
+  // for the branch predictor instead of a shared one. The table lists every Operation in
+  // its declaration order (checked below); the cases not written out share `generic`.
+  static_assert(static_cast<int>(Operation::Add) == 6 && static_cast<int>(Operation::Subtract) == 7 &&
+                    static_cast<int>(Operation::Multiply) == 8 && static_cast<int>(Operation::Divide) == 9 &&
+                    static_cast<int>(Operation::Negate) == 10 && static_cast<int>(Operation::Sin) == 12 &&
+                    static_cast<int>(Operation::Cos) == 13 && static_cast<int>(Operation::MultiplyAdd) == 43 &&
+                    static_cast<int>(Operation::MultiplySubtract) == 44 && static_cast<int>(Operation::NegatedMultiplyAdd) == 45 &&
+                    static_cast<int>(Operation::Tan) == 14 && static_cast<int>(Operation::Min) == 24 &&
+                    static_cast<int>(Operation::NoEvent) == 34 && static_cast<int>(Operation::SampleFlag) == 42,
+                "Tape::evaluate's dispatch table follows the order of enum Operation");
+  static const void* const dispatch[46] = {
+      &&generic, &&generic, &&generic, &&generic, &&generic, &&generic,  // leaves, Derivative
+      &&add, &&subtract, &&multiply, &&divide, &&negate, &&generic,     // Add .. Power
+      &&sine, &&cosine,                                                 // Sin, Cos
+      &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic,  // Tan .. Sign
+      &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic,  // Min .. Not
+      &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic, &&generic,  // NoEvent .. SampleFlag
+      &&multiplyAdd, &&multiplySubtract, &&negatedMultiplyAdd};
+#define ACAUSIM_NEXT                                        \
+  do {                                                      \
+    ++out;                                                  \
+    if (++ip == end) goto done;                             \
+    goto* dispatch[static_cast<std::uint8_t>(ip->operation)]; \
+  } while (0)
+  if (ip == end) goto done;
+  goto* dispatch[static_cast<std::uint8_t>(ip->operation)];
+add:
+  *out = w[ip->a] + w[ip->b];
+  ACAUSIM_NEXT;
+subtract:
+  *out = w[ip->a] - w[ip->b];
+  ACAUSIM_NEXT;
+multiply:
+  *out = w[ip->a] * w[ip->b];
+  ACAUSIM_NEXT;
+divide:
+  *out = w[ip->a] / w[ip->b];
+  ACAUSIM_NEXT;
+negate:
+  *out = -w[ip->a];
+  ACAUSIM_NEXT;
+multiplyAdd:
+  *out = w[ip->a] * w[ip->b] + w[ip->c];
+  ACAUSIM_NEXT;
+multiplySubtract:
+  *out = w[ip->a] * w[ip->b] - w[ip->c];
+  ACAUSIM_NEXT;
+negatedMultiplyAdd:
+  *out = w[ip->c] - w[ip->a] * w[ip->b];
+  ACAUSIM_NEXT;
+sine:
+  *out = std::sin(w[ip->a]);
+  ACAUSIM_NEXT;
+cosine:
+  *out = std::cos(w[ip->a]);
+  ACAUSIM_NEXT;
+generic:
+  *out = applyOperation(ip->operation, w[ip->a], w[ip->b], w[ip->c]);
+  ACAUSIM_NEXT;
+#undef ACAUSIM_NEXT
+done:
+#else
+  for (; ip != end; ++ip, ++out) {
+    switch (ip->operation) {
+      case Operation::Add: *out = w[ip->a] + w[ip->b]; break;
+      case Operation::Subtract: *out = w[ip->a] - w[ip->b]; break;
+      case Operation::Multiply: *out = w[ip->a] * w[ip->b]; break;
+      case Operation::MultiplyAdd: *out = w[ip->a] * w[ip->b] + w[ip->c]; break;
+      case Operation::MultiplySubtract: *out = w[ip->a] * w[ip->b] - w[ip->c]; break;
+      case Operation::NegatedMultiplyAdd: *out = w[ip->c] - w[ip->a] * w[ip->b]; break;
+      default: *out = applyOperation(ip->operation, w[ip->a], w[ip->b], w[ip->c]); break;
     }
-    *out++ = r;
   }
+#endif
   for (const Store& s : stores_) w[s.target] = w[s.source];
 }
 

@@ -418,7 +418,11 @@ struct Simulation::Impl {
     check(IDASVtolerances(ida, options.relativeTolerance, atol), "IDASVtolerances");
     check(IDASetUserData(ida, this), "IDASetUserData");
     check(IDASetId(ida, id), "IDASetId");
-    check(IDASetSuppressAlg(ida, SUNTRUE), "IDASetSuppressAlg");
+    // Algebraic unknowns out of the error test (their error is not controlled by the step;
+    // IDA then uses masked norms, so this is set only when there are some).
+    bool anyAlgebraic = false;
+    for (int i = 0; i < n && !anyAlgebraic; ++i) anyAlgebraic = !layout.unknownIsDifferential[i];
+    check(IDASetSuppressAlg(ida, anyAlgebraic ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
     check(IDASetStopTime(ida, std::min(stopTime, options.endTime)), "IDASetStopTime");
     check(IDASetMaxNumSteps(ida, 100000), "IDASetMaxNumSteps");
     if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");
