@@ -76,17 +76,28 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
   std::vector<bool> colDone(cols, false);
   ColumnChoice choice;
   double determinant = 1;
-  // Each column's largest |entry| over the rows not yet pivoted (first such row on ties).
-  // An elimination step changes only the columns where the pivot row has entries, so only
-  // those are rescanned: the levels of a multibody model are sparse, which makes the search
-  // O(rows x entries per row) per step instead of O(rows x columns).
+  // The nonzero pattern, row- and column-wise, grown by fill-in: the levels of a multibody
+  // model are sparse (a few entries per row among hundreds of columns), so every loop below
+  // visits only entries that can be nonzero.
+  std::vector<std::vector<int>> rowColumns(rows), columnRows(cols);
+  std::vector<char> present(static_cast<std::size_t>(rows) * cols, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      if (a[r][c] != 0) {
+        rowColumns[r].push_back(c);
+        columnRows[c].push_back(r);
+        present[static_cast<std::size_t>(r) * cols + c] = 1;
+      }
+  // Each column's largest |entry| over the rows not yet pivoted (first such row on ties,
+  // rows in ascending order as a dense scan would meet them). An elimination step changes
+  // only the columns where the pivot row has entries, so only those are rescanned.
   std::vector<double> columnMax(cols, 0.0);
   std::vector<int> columnArg(cols, -1);
   auto rescan = [&](int c) {
     columnMax[c] = 0.0;
     columnArg[c] = -1;
-    for (int r = 0; r < rows; ++r)
-      if (!rowDone[r] && std::abs(a[r][c]) > columnMax[c]) {
+    for (int r : columnRows[c])
+      if (!rowDone[r] && (std::abs(a[r][c]) > columnMax[c] || (std::abs(a[r][c]) == columnMax[c] && columnArg[c] >= 0 && r < columnArg[c] && columnMax[c] > 0))) {
         columnMax[c] = std::abs(a[r][c]);
         columnArg[c] = r;
       }
@@ -117,12 +128,20 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
     const double pivot = a[pivotRow][pivotCol];
     determinant *= pivot;
     std::vector<int> touched;
-    for (int c = 0; c < cols; ++c)
+    for (int c : rowColumns[pivotRow])
       if (!colDone[c] && a[pivotRow][c] != 0) touched.push_back(c);
-    for (int r = 0; r < rows; ++r) {
+    for (int r : columnRows[pivotCol]) {
       if (rowDone[r] || a[r][pivotCol] == 0) continue;
       const double factor = a[r][pivotCol] / pivot;
-      for (int c : touched) a[r][c] -= factor * a[pivotRow][c];
+      for (int c : touched) {
+        a[r][c] -= factor * a[pivotRow][c];
+        char& seen = present[static_cast<std::size_t>(r) * cols + c];
+        if (!seen) {  // fill-in
+          seen = 1;
+          rowColumns[r].push_back(c);
+          columnRows[c].push_back(r);
+        }
+      }
       a[r][pivotCol] = 0;
     }
     for (int c : touched) rescan(c);
