@@ -162,10 +162,21 @@ equations (about 29 n unknowns after alias elimination and index reduction), and
 explicit elimination (`engine/solve/ExplicitElimination.h`) then leaves IDA the 2 n joint
 angles and speeds, with the positions, their derivatives and the joint forces computed from
 them in dependency order and the iteration matrix reduced by its Schur complement (the
-*unknowns* column). Below n = 20 the ratio is the cost of a residual evaluated from the
-expression tape against CVODE's hand-coded right-hand side; above it CVODE's dense LU of
-M(q) in every right-hand side costs more than acausim's one factorization per Jacobian. The
-same caveats about this shared machine apply (see below the other tables).
+*unknowns* column). Each run specializes the compiled tapes for its parameter values
+(`engine/compile/TapeSpecialization.h`: folding, identities, dead code, fused multiply-adds)
+and computes in its residual only what the kept equations read; the elimination's plan is
+made once per state selection and shared by later runs (`CompiledModel::memo`, so the best
+of the repeated runs above does not pay it; the first run of a model pays about 1 ms more at
+n = 10). Output rows are interpolated between steps, as CVODE's are, since no algebraic
+unknown is left in the integrator (`OutputStepping::Automatic`). A residual of the chain now
+costs less than CVODE's right-hand side (about 300 tape instructions at n = 10 against n^2
+sines and cosines and a dense LU); what remains of the ratio at small n is that IDA takes
+about 1.5 times CVODE's steps at the same tolerance (with a smaller error, which the decade
+grid of tolerances does not reward) and the fixed cost of a run (consistent initialization,
+dummy-derivative selection, tape specialization: about 0.3 ms at n = 5, 0.7 ms at n = 10).
+Above n = 20 CVODE's dense LU of M(q) in every right-hand side costs more than acausim's one
+factorization per Jacobian. The same caveats about this shared machine apply (see below the
+other tables).
 """
 
 

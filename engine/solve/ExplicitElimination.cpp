@@ -326,9 +326,6 @@ bool pivotsUsable(const ExplicitEliminationPlan& plan, const std::vector<double>
   return true;
 }
 
-// Stands for "nothing to eliminate" in the memo.
-struct NoElimination {};
-
 }  // namespace
 
 const std::vector<int>& ExplicitElimination::variables() const {
@@ -350,10 +347,10 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   if (plan && !pivotsUsable(*plan, inputs)) {
     plan = planExplicitElimination(model, full, parameters);  // for these parameters alone
   } else if (!plan) {
-    if (model.memo.find<NoElimination>(key)) return result;
+    // "Nothing to eliminate" is not memoized: at other parameter values a pivot that is
+    // zero here may not be, and a plan that finds nothing is cheap (no tape is built).
     plan = planExplicitElimination(model, full, parameters);
     if (plan) plan = model.memo.insert(key, plan);
-    else model.memo.insert(key, std::make_shared<const NoElimination>());
   }
   if (!plan) return result;
   result.plan_ = plan;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "components/control/Blocks.h"
@@ -213,4 +214,117 @@ TEST(ExplicitElimination, EventRelationsDoNotReadVariablesComputedFromDerivative
   // both settle in the lower stop under -101 N.m: phi = phi_lock1 - 101 / k_lock (to the
   // integration tolerance; the two runs agree far closer than the stop's 1e-3 rad scale)
   EXPECT_NEAR(reduced.results.series("joint.phi").back(), full.results.series("joint.phi").back(), 1e-4);
+}
+
+// The integrator's residual tape computes only what the kept equations read; it must give
+// the same residuals as the tape that computes every eliminated variable, bit for bit (the
+// same instructions in the same order, fewer of them).
+TEST(ExplicitElimination, ResidualTapeGivesTheSameResidualsWithFewerInstructions) {
+  const Point p = consistentPoint("chain", {{"n", 4}});
+  const ExplicitElimination e = eliminateExplicitUnknowns(*p.model, p.full, p.parameters);
+  ASSERT_TRUE(e.active());
+  const IntegratorLayout& r = e.reduced();
+  EXPECT_LT(e.residualTape().instructionCount(), e.tape().instructionCount());
+  EXPECT_LT(e.residualVariables().size(), e.variables().size());  // positions and velocities are left out
+  ASSERT_EQ(e.residualVariables().size(), e.residualEquations().size());
+  for (std::size_t k = 0; k < e.residualVariables().size(); ++k) {
+    const auto at = std::find(e.variables().begin(), e.variables().end(), e.residualVariables()[k]);
+    ASSERT_NE(at, e.variables().end());
+    EXPECT_EQ(e.residualEquations()[k], e.equations()[at - e.variables().begin()]);
+  }
+  for (const Tape* tape : {&e.tape(), &e.residualTape()}) EXPECT_EQ(tape->outputs().size(), static_cast<std::size_t>(r.modelEquations));
+  auto residuals = [&](const Tape& tape, const std::vector<double>& y, const std::vector<double>& yp) {
+    std::vector<double> work;
+    tape.initializeWork(work);
+    p.model->loadInputs(work, p.values, p.parameters, 0.0);
+    for (int i = 0; i < r.size; ++i) {
+      work[r.unknownVariable[i]] = y[i];
+      if (r.unknownDerivative[i] >= 0) work[r.unknownDerivative[i]] = yp[i];
+    }
+    tape.evaluate(work.data());
+    std::vector<double> g(tape.outputs().size());
+    tape.gatherOutputs(work.data(), g.data());
+    return g;
+  };
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> y(r.size), yp(r.size);
+    for (int i = 0; i < r.size; ++i) {
+      y[i] = 0.3 * std::sin(1.0 + trial + 2.3 * i);
+      yp[i] = 0.7 * std::cos(0.5 + trial + 1.7 * i);
+    }
+    const auto all = residuals(e.tape(), y, yp), needed = residuals(e.residualTape(), y, yp);
+    for (std::size_t k = 0; k < all.size(); ++k) EXPECT_DOUBLE_EQ(needed[k], all[k]) << "trial " << trial << " residual " << k;
+  }
+}
+
+namespace {
+
+// der(x) = -y with k y = x: y is eliminated from k y = x with the pivot k, a parameter (an
+// equation of states alone is preferred to one that reads der(x)).
+class ParameterPivot : public Component {
+ public:
+  ParameterPivot() : Component("") {
+    const Expression x = variable("x", {.start = 1.0, .fixed = true});
+    const Expression y = variable("y", {.start = 0.5});
+    const Expression k = parameter("k", 2.0);
+    equation(der(x) == -y, "decay");
+    equation(k * y == x, "pivot k");
+  }
+};
+
+}  // namespace
+
+// The plan of a selection is made once and shared by every run whose parameters leave its
+// pivots nonzero (CompiledModel::memo); each run's tape still folds its own values in; a
+// run where a pivot vanishes gets a plan of its own and leaves the shared one in place.
+TEST(ExplicitElimination, PlanIsSharedAcrossParameterValuesAndRedoneWhereAPivotVanishes) {
+  ParameterPivot root;
+  const auto model = compileModel(root);
+  ParameterValues two(model);
+  two.set("k", 2.0);
+  const std::vector<double> p2 = two.evaluate();
+  const std::vector<double> values = initializeConsistently(*model, p2, 0.0).values;
+  const IntegratorLayout full =
+      makeIntegratorLayout(*model, selectStates(*model, model->evaluate(model->jacobianTape, values, p2, 0.0)));
+  const int y = [&] {
+    for (int v = 0; v < model->variableCount(); ++v)
+      if (model->system.variables[v].name == "y") return v;
+    return -1;
+  }();
+  ASSERT_GE(y, 0);
+  // y from the elimination tape at x = 1: x / k
+  auto eliminatedY = [&](const ExplicitElimination& e, const std::vector<double>& parameters) {
+    std::vector<double> work;
+    e.tape().initializeWork(work);
+    model->loadInputs(work, values, parameters, 0.0);
+    for (int i = 0; i < e.reduced().size; ++i) work[e.reduced().unknownVariable[i]] = 1.0;
+    e.tape().evaluate(work.data());
+    return work[y];
+  };
+
+  EXPECT_EQ(model->memo.size(), 0u);
+  const ExplicitElimination first = eliminateExplicitUnknowns(*model, full, p2);
+  ASSERT_TRUE(first.active());
+  ASSERT_EQ(first.variables(), std::vector<int>{y});
+  EXPECT_EQ(model->memo.size(), 1u);
+  EXPECT_DOUBLE_EQ(eliminatedY(first, p2), 0.5);
+
+  ParameterValues three(model);
+  three.set("k", 3.0);
+  const ExplicitElimination second = eliminateExplicitUnknowns(*model, full, three.evaluate());
+  EXPECT_EQ(second.plan(), first.plan());  // shared
+  EXPECT_EQ(model->memo.size(), 1u);
+  EXPECT_DOUBLE_EQ(eliminatedY(second, three.evaluate()), 1.0 / 3.0);  // but folded with k = 3
+
+  ParameterValues zero(model);
+  zero.set("k", 0.0);
+  const ExplicitElimination third = eliminateExplicitUnknowns(*model, full, zero.evaluate());
+  EXPECT_NE(third.plan(), first.plan());
+  // k y = x cannot give y when k = 0; the run's own plan takes y from der(x) = -y instead
+  ASSERT_TRUE(third.active());
+  EXPECT_EQ(third.variables(), std::vector<int>{y});
+  EXPECT_NE(third.equations(), first.equations());
+  EXPECT_EQ(model->memo.size(), 1u);
+  const ExplicitElimination fourth = eliminateExplicitUnknowns(*model, full, p2);
+  EXPECT_EQ(fourth.plan(), first.plan());  // the shared plan is still there
 }

@@ -180,3 +180,75 @@ TEST(Simulation, OnlyStateDependentSelectionLevelsAreMonitored) {
   EXPECT_TRUE(pendulum.needsSelectionMonitoring());
   for (char constant : pendulum.levelIsConstant) EXPECT_FALSE(constant);
 }
+
+// Runs with other parameter values reuse the compiled model's elimination plan (one memo
+// entry for the chain's one selection) with the values folded into each run's own tapes:
+// a chain with a longer first rod must move as the same chain integrated without the
+// elimination. Tolerance: both runs at rtol = atol = 1e-10 over 1 s, where their end
+// states differ by about 1e-9 rad (the same DAE, two integrator paths); 1e-7 rad leaves
+// room without hiding a wrong folding, which changes the motion at the 1e-2 level.
+TEST(Simulation, RunsWithOtherParametersShareTheEliminationPlanAndStayCorrect) {
+  const auto root = build("chain", {{"n", 3}});
+  const auto model = compileModel(*root);
+  auto run = [&](double length, bool eliminate) {
+    ParameterValues parameters(model);
+    parameters.set("rod1_a.r_x", length / 2);
+    parameters.set("rod1_b.r_x", length / 2);
+    Simulation simulation(model, parameters);
+    ResultTable table;
+    SimulationOptions options = tight(1.0);
+    options.explicitElimination = eliminate;
+    simulation.run(options, table);
+    return table;
+  };
+  const ResultTable standard = run(0.5, true);
+  EXPECT_EQ(model->memo.size(), 1u);
+  const ResultTable longer = run(0.8, true);
+  EXPECT_EQ(model->memo.size(), 1u);  // the same plan
+  const ResultTable reference = run(0.8, false);
+  for (const std::string q : {"q1", "q2", "q3"}) {
+    const auto a = longer.series(q), b = reference.series(q), c = standard.series(q);
+    ASSERT_EQ(a.size(), b.size());
+    double worst = 0, apart = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      worst = std::max(worst, std::fabs(a[k] - b[k]));
+      apart = std::max(apart, std::fabs(a[k] - c[k]));
+    }
+    EXPECT_LT(worst, 1e-7) << q;
+    EXPECT_GT(apart, 1e-2) << q;  // the longer rod does change the motion
+  }
+}
+
+// OutputStepping::Automatic interpolates the rows when nothing in the integrator needs the
+// output stops: the chain (all algebraic unknowns eliminated, no events) takes fewer steps
+// than with StepOnto and its rows agree to the accuracy of the run (rtol = atol = 1e-8:
+// joint-angle errors of a few 1e-7 rad at n = 3..5 in bench/README.md, so 2e-6 between the
+// two). A model with events (the bouncing ball) and one with algebraic unknowns left in the
+// integrator (the four-bar's closed loop) keep stepping onto every output instant.
+TEST(Simulation, AutomaticOutputSteppingInterpolatesOnlyWhereNothingNeedsTheStops) {
+  auto run = [](const std::string& name, const models::StructuralValues& s, OutputStepping stepping, ResultTable& table) {
+    const auto root = build(name, s);
+    SimulationOptions options = models::findModel(name)->defaults;
+    options.endTime = 1.0;
+    options.outputInterval = 0.01;
+    options.relativeTolerance = options.absoluteTolerance = 1e-8;
+    options.outputStepping = stepping;
+    test_support::SimulationRun result = test_support::simulate(*root, options);
+    table = result.results;
+    return result.report.statistics.steps;
+  };
+  ResultTable automatic, stepOnto;
+  const long chainAutomatic = run("chain", {{"n", 3}}, OutputStepping::Automatic, automatic);
+  const long chainStepOnto = run("chain", {{"n", 3}}, OutputStepping::StepOnto, stepOnto);
+  EXPECT_LT(chainAutomatic, 0.9 * chainStepOnto);  // 687 against 850 when written
+  for (const std::string q : {"q1", "q2", "q3"}) {
+    const auto a = automatic.series(q), b = stepOnto.series(q);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 2e-6) << q << " row " << k;
+  }
+  for (const std::string name : {"bouncing_ball", "fourbar"}) {
+    ResultTable first, second;
+    EXPECT_EQ(run(name, {}, OutputStepping::Automatic, first), run(name, {}, OutputStepping::StepOnto, second)) << name;
+    EXPECT_EQ(first.times(), second.times()) << name;
+  }
+}
