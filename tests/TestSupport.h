@@ -3,6 +3,7 @@
 // registered model with its defaults and summary, and check a compiled model's symbolic
 // Jacobian against finite differences.
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -25,6 +26,17 @@ struct SimulationRun {
   ResultTable results;
   SimulationReport report;
 };
+
+/// Runs a tape once on a work array whose first entries are `inputs`; its outputs.
+inline std::vector<double> evaluateTape(const Tape& tape, const std::vector<double>& inputs) {
+  std::vector<double> work;
+  tape.initializeWork(work);
+  std::copy(inputs.begin(), inputs.end(), work.begin());
+  tape.evaluate(work.data());
+  std::vector<double> out(tape.outputs().size());
+  tape.gatherOutputs(work.data(), out.data());
+  return out;
+}
 
 inline SimulationRun simulate(const Component& root, const SimulationOptions& options,
                               const std::map<std::string, double>& overrides = {}) {

@@ -67,6 +67,17 @@ std::vector<std::vector<int>> colourColumns(const IntegratorLayout& layout, int 
   return colours;
 }
 
+// The position in `slots` of the first work value that is not finite, or -1. One sum
+// first (x * 0 is NaN exactly when x is NaN or infinite), the search only if it fails.
+int firstNonFinite(const std::vector<double>& work, const std::vector<int>& slots) {
+  double sum = 0.0;
+  for (int v : slots) sum += work[v] * 0.0;
+  if (std::isfinite(sum)) return -1;
+  for (std::size_t k = 0; k < slots.size(); ++k)
+    if (!std::isfinite(work[slots[k]])) return static_cast<int>(k);
+  return -1;
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -236,18 +247,13 @@ struct Simulation::Impl {
       }
     if (elimination.active()) {
       // The eliminated variables the residuals read (a NaN can vanish in min, max or a
-      // branch before it reaches a residual); one sum first, the culprit only if it is not
-      // finite (x * 0 is NaN for x = NaN or infinite).
-      const std::vector<int>& checked = elimination.residualVariables();
-      double sum = 0.0;
-      for (int v : checked) sum += work[v] * 0.0;
-      if (!std::isfinite(sum))
-        for (std::size_t k = 0; k < checked.size(); ++k)
-          if (!std::isfinite(work[checked[k]])) {
-            nonFiniteEquation = elimination.residualEquations()[k];
-            nonFiniteTime = t;
-            return 1;
-          }
+      // branch before it reaches a residual).
+      const int k = firstNonFinite(work, elimination.residualVariables());
+      if (k >= 0) {
+        nonFiniteEquation = elimination.residualEquations()[k];
+        nonFiniteTime = t;
+        return 1;
+      }
     }
     return 0;
   }
@@ -474,18 +480,14 @@ struct Simulation::Impl {
     // equations read (ExplicitElimination::residualTape); the others (positions,
     // velocities, quantities only outputs read) are checked here, where they are computed.
     if (elimination.active()) {
-      const std::vector<int>& eliminated = elimination.variables();
-      double sum = 0.0;
-      for (int v : eliminated) sum += outputWork[v] * 0.0;
-      if (!std::isfinite(sum))
-        for (std::size_t k = 0; k < eliminated.size(); ++k)
-          if (!std::isfinite(outputWork[eliminated[k]])) {
-            const FlatEquation& e = model->system.equations[elimination.equations()[k]];
-            throw SimulationError("at t = " + std::to_string(t) + " the equation in '" + (e.component.empty() ? "(model)" : e.component) +
-                                  "' that gives " + model->system.variables[eliminated[k]].name +
-                                  " yields a value that is not a number (NaN or infinite): " + e.description +
-                                  "\nResults up to the previous output row were kept.");
-          }
+      const int k = firstNonFinite(outputWork, elimination.variables());
+      if (k >= 0) {
+        const FlatEquation& e = model->system.equations[elimination.equations()[k]];
+        throw SimulationError("at t = " + std::to_string(t) + " the equation in '" + (e.component.empty() ? "(model)" : e.component) +
+                              "' that gives " + model->system.variables[elimination.variables()[k]].name +
+                              " yields a value that is not a number (NaN or infinite): " + e.description +
+                              "\nResults up to the previous output row were kept.");
+      }
     }
     tapes.output.evaluate(outputWork.data());
     tapes.output.gatherOutputs(outputWork.data(), outputValues.data());

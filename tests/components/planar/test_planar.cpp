@@ -24,6 +24,7 @@
 #include "engine/solve/Simulation.h"
 #include "models/Registry.h"
 #include "models/SeriesAnalysis.h"
+#include "tests/TestSupport.h"
 
 namespace acausim::models {
 // Declared here until models/Registry.h declares them.
@@ -63,15 +64,7 @@ std::unique_ptr<Run> simulate(const Component& root, double endTime, double tole
   return run;
 }
 
-std::vector<double> evaluateTape(const Tape& tape, const std::vector<double>& inputs) {
-  std::vector<double> work;
-  tape.initializeWork(work);
-  std::copy(inputs.begin(), inputs.end(), work.begin());
-  tape.evaluate(work.data());
-  std::vector<double> out(tape.outputs().size());
-  tape.gatherOutputs(work.data(), out.data());
-  return out;
-}
+using test_support::evaluateTape;
 
 // Zero residual at the consistent initial point, and dF/dv from the symbolic Jacobian tape
 // equal to central finite differences of the residual tape (entries and sparsity) at a

@@ -6,6 +6,7 @@
 #include "engine/compile/Tape.h"
 #include "engine/compile/TapeSpecialization.h"
 #include "engine/expr/Transform.h"
+#include "tests/TestSupport.h"
 
 using namespace acausim;
 
@@ -38,15 +39,7 @@ std::vector<double> inputValues(std::mt19937& generator) {
   return values;
 }
 
-std::vector<double> run(const Tape& tape, const std::vector<double>& inputs) {
-  std::vector<double> work;
-  tape.initializeWork(work);
-  std::copy(inputs.begin(), inputs.end(), work.begin());
-  tape.evaluate(work.data());
-  std::vector<double> out(tape.outputs().size());
-  tape.gatherOutputs(work.data(), out.data());
-  return out;
-}
+const auto run = test_support::evaluateTape;
 
 // A random expression over the variables, parameters and time; finite everywhere (the
 // only division is by 1 + x^2).
