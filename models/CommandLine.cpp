@@ -55,7 +55,8 @@ run options:
   --interpolate-outputs  never step onto output instants; interpolate rows between steps
                          (fewer steps; algebraic outputs such as forces are less accurate)
   --step-onto-outputs    always step onto output instants, so that every row is a solution
-                         point (default: only while the integrator has algebraic unknowns)
+                         point (default: only while the integrator has algebraic unknowns
+                         or the model has events)
   --max-step H           largest integrator step [s]
   --max-steps N          stop with a failure after N integrator steps (default 50000000)
   --progress             progress on stderr (default: only when stderr is a terminal)
