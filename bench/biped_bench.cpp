@@ -3,7 +3,8 @@
 // touch-down (parameter stop_steps = 20); the model's default solver settings (rtol 1e-8,
 // atol 1e-9, outputs every 0.01 s) and the best of three runs (the machine is shared).
 // Rows: the default gait (theta_s 0.3 rad, t_s 1.5 s), and the same with outputs
-// interpolated between the integrator's own steps (--interpolate-outputs). Prints a Markdown table (scripts/bench.sh puts it in bench/README.md). Asserts nothing.
+// interpolated between the integrator's own steps (--interpolate-outputs). Prints a
+// Markdown table (scripts/bench.sh puts it in bench/README.md). Asserts nothing.
 
 #include <algorithm>
 #include <chrono>

@@ -71,6 +71,16 @@ void CompiledModel::loadParametersAndTime(std::vector<double>& work, const std::
   work[timeSlot()] = time;
 }
 
+void CompiledModel::parameterInputs(const std::vector<double>& parameters, std::vector<char>& known,
+                                    std::vector<double>& values) const {
+  known.assign(static_cast<std::size_t>(inputCount()), 0);
+  values.assign(static_cast<std::size_t>(inputCount()), 0.0);
+  for (int p = 0; p < parameterCount(); ++p) {
+    known[parameterSlot(p)] = 1;
+    values[parameterSlot(p)] = parameters.at(static_cast<std::size_t>(p));
+  }
+}
+
 void CompiledModel::loadInputs(std::vector<double>& work, const std::vector<double>& variables, const std::vector<double>& parameters,
                                double time) const {
   std::copy(variables.begin(), variables.begin() + variableCount(), work.begin());

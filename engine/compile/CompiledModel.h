@@ -96,6 +96,9 @@ struct CompiledModel {
   DiscreteState initialDiscreteState(const std::vector<double>& variables, const std::vector<double>& parameters, double time) const;
   /// Writes parameter values and time into a tape work array (any of the three tapes).
   void loadParametersAndTime(std::vector<double>& work, const std::vector<double>& parameters, double time) const;
+  /// The parameters as known tape inputs, for specializeTape (compile/TapeSpecialization.h):
+  /// `known` marks the parameter slots, `values` (size inputCount()) holds their values.
+  void parameterInputs(const std::vector<double>& parameters, std::vector<char>& known, std::vector<double>& values) const;
   /// Writes all variable values too (size variableCount()).
   void loadInputs(std::vector<double>& work, const std::vector<double>& variables, const std::vector<double>& parameters,
                   double time) const;

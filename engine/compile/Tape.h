@@ -16,9 +16,9 @@
 // the variables from the work array. A store must come before every instruction that reads
 // its slot (the builder checks it).
 //
-// The interpreter is a switch over a 16-byte instruction with the operand loads inside
-// each case (a case reads only the operands it has); specialized tapes also hold fused
-// multiply-adds (TapeSpecialization.h).
+// The interpreter is direct-threaded over 16-byte instructions (Tape.cpp), each handler
+// loading only the operands it has; specialized tapes also hold fused multiply-adds
+// (TapeSpecialization.h).
 
 #include <cstdint>
 #include <functional>
@@ -28,7 +28,6 @@
 #include <vector>
 
 #include "engine/expr/Expression.h"
-#include "engine/expr/ScalarOperation.h"
 
 namespace acausim {
 
@@ -39,7 +38,6 @@ struct TapeInstruction {
 
 class Tape;
 enum class StorePolicy;
-Tape specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values, StorePolicy stores);
 std::vector<Tape> specializeTape(const Tape& tape, const std::vector<char>& known, const std::vector<double>& values,
                                  const std::vector<StorePolicy>& policies);
 

@@ -31,7 +31,7 @@ struct InstructionKeyHash {
 
 class Specializer {
  public:
-  explicit Specializer(int inputCount, std::size_t sizeHint) : inputCount_(inputCount) {
+  explicit Specializer(std::size_t sizeHint) {
     instructions_.reserve(sizeHint);
     valueNumber_.reserve(sizeHint * 2);
   }
@@ -109,7 +109,6 @@ class Specializer {
     return ref;
   }
 
-  int inputCount_;
   std::vector<double> constants_;
   std::unordered_map<std::uint64_t, int> constantSlot_;
   std::vector<TapeInstruction> instructions_;
@@ -123,7 +122,7 @@ std::vector<Tape> specializeTape(const Tape& tape, const std::vector<char>& know
   const int inputs = tape.inputCount_;
   if (static_cast<int>(known.size()) != inputs || static_cast<int>(values.size()) != inputs)
     throw std::logic_error("specializeTape: known and values must have one entry per tape input");
-  Specializer s(inputs, tape.instructions_.size());
+  Specializer s(tape.instructions_.size());
 
   // Old slot -> reference in the new tape.
   std::vector<int> reference(static_cast<std::size_t>(tape.workSize()), 0);

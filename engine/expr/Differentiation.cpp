@@ -67,10 +67,10 @@ Expression Differentiator::operator()(const Expression& e) {
     case Operation::Max: r = ifThenElse(noEvent(a[0] > a[1]), d(0), d(1)); break;
     case Operation::IfThenElse: r = ifThenElse(a[0], d(1), d(2)); break;
     case Operation::NoEvent: r = noEvent(d(0)); break;
-    // tape-only fused forms (never built as expressions; differentiated for completeness)
-    case Operation::MultiplyAdd: r = d(0) * a[1] + a[0] * d(1) + d(2); break;
-    case Operation::MultiplySubtract: r = d(0) * a[1] + a[0] * d(1) - d(2); break;
-    case Operation::NegatedMultiplyAdd: r = d(2) - (d(0) * a[1] + a[0] * d(1)); break;
+    case Operation::MultiplyAdd:
+    case Operation::MultiplySubtract:
+    case Operation::NegatedMultiplyAdd:
+      throw std::logic_error("Differentiator: a fused tape operation in an expression (only tapes hold them)");
     case Operation::Sign:
     case Operation::Less:
     case Operation::LessEqual:

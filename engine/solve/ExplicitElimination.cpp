@@ -306,23 +306,10 @@ std::string selectionKey(const IntegratorLayout& full) {
   return key;
 }
 
-std::vector<double> parameterInputs(const CompiledModel& model, const std::vector<double>& parameters, std::vector<char>* known) {
-  std::vector<double> values(static_cast<std::size_t>(model.inputCount()), 0.0);
-  if (known) known->assign(values.size(), 0);
-  for (int p = 0; p < model.parameterCount(); ++p) {
-    values[model.parameterSlot(p)] = parameters.at(static_cast<std::size_t>(p));
-    if (known) (*known)[model.parameterSlot(p)] = 1;
-  }
-  return values;
-}
-
-bool pivotsUsable(const ExplicitEliminationPlan& plan, const std::vector<double>& inputs) {
-  std::vector<double> work;
-  plan.pivotTape.initializeWork(work);
-  std::copy(inputs.begin(), inputs.end(), work.begin());
-  plan.pivotTape.evaluate(work.data());
-  for (int slot : plan.pivotTape.outputs())
-    if (!(std::isfinite(work[slot]) && work[slot] != 0.0)) return false;
+bool pivotsUsable(const CompiledModel& model, const ExplicitEliminationPlan& plan, const std::vector<double>& parameters) {
+  // the pivots read parameters only, so the variables' values do not matter
+  for (double a : model.evaluate(plan.pivotTape, std::vector<double>(static_cast<std::size_t>(model.variableCount()), 0.0), parameters, 0.0))
+    if (!(std::isfinite(a) && a != 0.0)) return false;
   return true;
 }
 
@@ -340,11 +327,9 @@ const std::vector<int>& ExplicitElimination::equations() const {
 ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const IntegratorLayout& full,
                                               const std::vector<double>& parameters) {
   ExplicitElimination result;
-  std::vector<char> known;
-  const std::vector<double> inputs = parameterInputs(model, parameters, &known);
   const std::string key = selectionKey(full);
   std::shared_ptr<const ExplicitEliminationPlan> plan = model.memo.find<ExplicitEliminationPlan>(key);
-  if (plan && !pivotsUsable(*plan, inputs)) {
+  if (plan && !pivotsUsable(model, *plan, parameters)) {
     plan = planExplicitElimination(model, full, parameters);  // for these parameters alone
   } else if (!plan) {
     // "Nothing to eliminate" is not memoized: at other parameter values a pivot that is
@@ -354,6 +339,9 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
   }
   if (!plan) return result;
   result.plan_ = plan;
+  std::vector<char> known;
+  std::vector<double> inputs;
+  model.parameterInputs(parameters, known, inputs);
   std::vector<Tape> tapes = specializeTape(plan->tape, known, inputs, {StorePolicy::Keep, StorePolicy::ForOutputsOnly});
   result.tape_ = std::move(tapes[0]);
   result.residualTape_ = std::move(tapes[1]);
@@ -368,35 +356,29 @@ ExplicitElimination eliminateExplicitUnknowns(const CompiledModel& model, const 
 
 void ExplicitElimination::reduceMatrix(const std::vector<double>& full, std::vector<double>& values) const {
   const ExplicitEliminationPlan& p = *plan_;
-  const auto& [xStart, xColumns, pivotPosition] = std::tie(p.xStart, p.xColumns, p.pivotPosition);
-  const auto& [directStart, directPosition, directColumn] = std::tie(p.directStart, p.directPosition, p.directColumn);
-  const auto& [couplingStart, couplingPosition, couplingIndex] = std::tie(p.couplingStart, p.couplingPosition, p.couplingIndex);
-  const auto& [rowDirectStart, rowDirectPosition, rowDirectColumn] = std::tie(p.rowDirectStart, p.rowDirectPosition, p.rowDirectColumn);
-  const auto& [rowCouplingStart, rowCouplingPosition, rowCouplingIndex] = std::tie(p.rowCouplingStart, p.rowCouplingPosition, p.rowCouplingIndex);
-  const auto& [rowTargetStart, rowTargetColumn, rowTargetPosition] = std::tie(p.rowTargetStart, p.rowTargetColumn, p.rowTargetPosition);
   std::vector<double>& acc = accumulator;
   for (int k : p.neededRows) {
-    for (int t = xStart[k]; t < xStart[k + 1]; ++t) acc[xColumns[t]] = 0.0;
-    for (int d = directStart[k]; d < directStart[k + 1]; ++d) acc[directColumn[d]] += full[directPosition[d]];
-    for (int q = couplingStart[k]; q < couplingStart[k + 1]; ++q) {
-      const double factor = full[couplingPosition[q]];
-      const int j = couplingIndex[q];
-      for (int t = xStart[j]; t < xStart[j + 1]; ++t) acc[xColumns[t]] -= factor * xValues[t];
+    for (int t = p.xStart[k]; t < p.xStart[k + 1]; ++t) acc[p.xColumns[t]] = 0.0;
+    for (int d = p.directStart[k]; d < p.directStart[k + 1]; ++d) acc[p.directColumn[d]] += full[p.directPosition[d]];
+    for (int q = p.couplingStart[k]; q < p.couplingStart[k + 1]; ++q) {
+      const double factor = full[p.couplingPosition[q]];
+      const int j = p.couplingIndex[q];
+      for (int t = p.xStart[j]; t < p.xStart[j + 1]; ++t) acc[p.xColumns[t]] -= factor * xValues[t];
     }
-    const double a = full[pivotPosition[k]];
-    for (int t = xStart[k]; t < xStart[k + 1]; ++t) xValues[t] = acc[xColumns[t]] / a;
+    const double a = full[p.pivotPosition[k]];
+    for (int t = p.xStart[k]; t < p.xStart[k + 1]; ++t) xValues[t] = acc[p.xColumns[t]] / a;
   }
   values.assign(p.reduced.rowIndex.size(), 0.0);
-  const int rows = static_cast<int>(rowTargetStart.size()) - 1;
+  const int rows = static_cast<int>(p.rowTargetStart.size()) - 1;
   for (int i = 0; i < rows; ++i) {
-    for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) acc[rowTargetColumn[t]] = 0.0;
-    for (int d = rowDirectStart[i]; d < rowDirectStart[i + 1]; ++d) acc[rowDirectColumn[d]] += full[rowDirectPosition[d]];
-    for (int q = rowCouplingStart[i]; q < rowCouplingStart[i + 1]; ++q) {
-      const double factor = full[rowCouplingPosition[q]];
-      const int j = rowCouplingIndex[q];
-      for (int t = xStart[j]; t < xStart[j + 1]; ++t) acc[xColumns[t]] -= factor * xValues[t];
+    for (int t = p.rowTargetStart[i]; t < p.rowTargetStart[i + 1]; ++t) acc[p.rowTargetColumn[t]] = 0.0;
+    for (int d = p.rowDirectStart[i]; d < p.rowDirectStart[i + 1]; ++d) acc[p.rowDirectColumn[d]] += full[p.rowDirectPosition[d]];
+    for (int q = p.rowCouplingStart[i]; q < p.rowCouplingStart[i + 1]; ++q) {
+      const double factor = full[p.rowCouplingPosition[q]];
+      const int j = p.rowCouplingIndex[q];
+      for (int t = p.xStart[j]; t < p.xStart[j + 1]; ++t) acc[p.xColumns[t]] -= factor * xValues[t];
     }
-    for (int t = rowTargetStart[i]; t < rowTargetStart[i + 1]; ++t) values[rowTargetPosition[t]] = acc[rowTargetColumn[t]];
+    for (int t = p.rowTargetStart[i]; t < p.rowTargetStart[i + 1]; ++t) values[p.rowTargetPosition[t]] = acc[p.rowTargetColumn[t]];
   }
 }
 

@@ -49,6 +49,11 @@ struct IntegratorLayout {
     return false;
   }
   int nonzeros() const { return static_cast<int>(rowIndex.size()); }
+  bool hasAlgebraicUnknowns() const {
+    for (char differential : unknownIsDifferential)
+      if (!differential) return true;
+    return false;
+  }
 };
 
 /// Throws StructurallySingularError if the selection does not give a square system.

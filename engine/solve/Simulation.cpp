@@ -90,28 +90,24 @@ struct Simulation::Impl {
     Tape residual, jacobian, output, crossing, condition, action;
   } tapes;
   void specializeTapes() {
-    std::vector<char> known(static_cast<std::size_t>(model->inputCount()), 0);
-    std::vector<double> values(known.size(), 0.0);
-    for (int p = 0; p < model->parameterCount(); ++p) {
-      known[model->parameterSlot(p)] = 1;
-      values[model->parameterSlot(p)] = parameters[p];
-    }
+    std::vector<char> known;
+    std::vector<double> values;
+    model->parameterInputs(parameters, known, values);
     // The model's residual tape is needed only without an explicit elimination
     // (ensureModelResidualTape).
     tapes = {Tape{}, specializeTape(model->jacobianTape, known, values),
              specializeTape(model->outputTape, known, values),   specializeTape(model->crossingTape, known, values),
              specializeTape(model->conditionTape, known, values), specializeTape(model->actionTape, known, values)};
-    knownInputs = std::move(known);
-    parameterInputs = std::move(values);
     residualTapeReady = false;
   }
-  std::vector<char> knownInputs;
-  std::vector<double> parameterInputs;
   bool residualTapeReady = false;
   // Specializes the model's residual tape on first use; residualWork keeps its inputs.
   void ensureModelResidualTape() {
     if (residualTapeReady) return;
-    tapes.residual = specializeTape(model->residualTape, knownInputs, parameterInputs);
+    std::vector<char> known;
+    std::vector<double> values;
+    model->parameterInputs(parameters, known, values);
+    tapes.residual = specializeTape(model->residualTape, known, values);
     const std::vector<double> inputs(residualWork.begin(), residualWork.begin() + model->inputCount());
     tapes.residual.initializeWork(residualWork);
     std::copy(inputs.begin(), inputs.end(), residualWork.begin());
@@ -217,11 +213,8 @@ struct Simulation::Impl {
       eliminationWork.clear();
       integratorWork.clear();
     }
-    stepOntoOutputs = options.outputStepping == OutputStepping::StepOnto;
-    if (options.outputStepping == OutputStepping::Automatic) {
-      stepOntoOutputs = model->relationCount() > 0;
-      for (int i = 0; i < layout.size && !stepOntoOutputs; ++i) stepOntoOutputs = !layout.unknownIsDifferential[i];
-    }
+    stepOntoOutputs = options.outputStepping == OutputStepping::StepOnto ||
+                      (options.outputStepping == OutputStepping::Automatic && (model->relationCount() > 0 || layout.hasAlgebraicUnknowns()));
   }
 
   // Copies all augmented variable values from one work array to another (same input layout).
@@ -426,9 +419,7 @@ struct Simulation::Impl {
     check(IDASetId(ida, id), "IDASetId");
     // Algebraic unknowns out of the error test (their error is not controlled by the step;
     // IDA then uses masked norms, so this is set only when there are some).
-    bool anyAlgebraic = false;
-    for (int i = 0; i < n && !anyAlgebraic; ++i) anyAlgebraic = !layout.unknownIsDifferential[i];
-    check(IDASetSuppressAlg(ida, anyAlgebraic ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
+    check(IDASetSuppressAlg(ida, layout.hasAlgebraicUnknowns() ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
     check(IDASetStopTime(ida, std::min(stopTime, options.endTime)), "IDASetStopTime");
     check(IDASetMaxNumSteps(ida, 100000), "IDASetMaxNumSteps");
     if (options.maxStepSize > 0) check(IDASetMaxStep(ida, options.maxStepSize), "IDASetMaxStep");

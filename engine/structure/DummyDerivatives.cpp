@@ -96,11 +96,15 @@ ColumnChoice chooseColumnsNumerically(DenseMatrix a, const std::vector<ColumnKey
   auto rescan = [&](int c) {
     columnMax[c] = 0.0;
     columnArg[c] = -1;
-    for (int r : columnRows[c])
-      if (!rowDone[r] && (std::abs(a[r][c]) > columnMax[c] || (std::abs(a[r][c]) == columnMax[c] && columnArg[c] >= 0 && r < columnArg[c] && columnMax[c] > 0))) {
-        columnMax[c] = std::abs(a[r][c]);
+    for (int r : columnRows[c]) {
+      if (rowDone[r]) continue;
+      const double magnitude = std::abs(a[r][c]);
+      const bool tieWithEarlierRow = magnitude == columnMax[c] && magnitude > 0 && r < columnArg[c];
+      if (magnitude > columnMax[c] || tieWithEarlierRow) {
+        columnMax[c] = magnitude;
         columnArg[c] = r;
       }
+    }
   };
   for (int c = 0; c < cols; ++c) rescan(c);
   for (int step = 0; step < rows; ++step) {
@@ -191,10 +195,10 @@ ColumnChoice chooseColumnsStructurally(const StructuralSystem& system, const std
   return choice;
 }
 
-// The level's Jacobian block; returns false if any entry is not finite.
-// The numeric matrix d equations / d candidates. Only the structural nonzeros (a candidate
-// in the equation's incidence) are asked of the callback; every other entry is zero, and a
-// level can have hundreds of rows and columns with a few nonzeros in each row.
+// The level's Jacobian block d equations / d candidates; false if an entry is not finite.
+// Only the structural nonzeros (a candidate in the equation's incidence) are asked of the
+// callback; every other entry is zero, and a level can have hundreds of rows and columns
+// with a few nonzeros in each row.
 bool buildMatrix(const StructuralSystem& system, const std::vector<int>& equations, const std::vector<int>& candidates,
                  const JacobianEntry& jacobian, DenseMatrix& matrix, std::vector<int>& columnOf) {
   matrix.assign(equations.size(), std::vector<double>(candidates.size(), 0.0));
