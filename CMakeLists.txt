@@ -16,6 +16,22 @@ option(ACAUSIM_BUILD_BENCH "Build the benchmark programs" ${PROJECT_IS_TOP_LEVEL
 option(ACAUSIM_BUILD_APPS "Build the acausim command-line program" ON)
 option(ACAUSIM_INSTALL "Generate the install rules and the CMake package" ON)
 option(ACAUSIM_WERROR "Treat warnings as errors" OFF)
+# SUNDIALS and SuiteSparse from their static archives (the Debian -dev packages ship both):
+# a process then maps 9 fewer shared libraries and resolves none of their symbols at start,
+# about 1 ms of the 4-5 ms a short `acausim run` takes (bench/README.md, "Process start").
+# The libraries are linked into the acausim program and, through the package, into a user's.
+option(ACAUSIM_STATIC_SOLVERS "Link SUNDIALS and SuiteSparse (KLU) from their static archives" ON)
+# The acausim program (and the bench's hand-written reference, to compare like with like)
+# with libstdc++ and libgcc linked in: another 0.6-0.9 ms of dynamic loading and symbol
+# binding saved per process. The plugins (MPI, Cairo) keep the shared runtime; their
+# interfaces are C (batch/MpiPlugin.h, apps/pictures/CairoPlugin.h), so no C++ object
+# crosses between the two. Not with the sanitizers, whose runtimes expect the shared one.
+option(ACAUSIM_STATIC_RUNTIME "Link the acausim program with the C++ runtime's static archives" ON)
+function(acausim_link_static_runtime target)
+  if(ACAUSIM_STATIC_RUNTIME AND NOT ACAUSIM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
+endfunction()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -46,6 +62,15 @@ endif()
 # IDAS (IDA with forward sensitivities) for DAEs; CVODE and ARKODE for the ODE integrators (issue 17; CVODE's library holds the
 # fixed-point nonlinear solver of its Adams mode).
 find_package(SUNDIALS REQUIRED COMPONENTS idas cvode arkode nvecserial sunlinsoldense sunmatrixsparse sunmatrixdense)
+if(ACAUSIM_STATIC_SOLVERS)
+  set(ACAUSIM_SUNDIALS_LINKAGE _static)  # SUNDIALS::idas_static ... (SUNDIALS::idas is the shared one)
+else()
+  set(ACAUSIM_SUNDIALS_LINKAGE "")
+endif()
+set(ACAUSIM_SUNDIALS_TARGETS "")
+foreach(part idas cvode arkode nvecserial sunlinsoldense sunmatrixsparse sunmatrixdense)
+  list(APPEND ACAUSIM_SUNDIALS_TARGETS SUNDIALS::${part}${ACAUSIM_SUNDIALS_LINKAGE})
+endforeach()
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -95,8 +120,7 @@ set_source_files_properties(engine/plugin/PluginLoader.cpp PROPERTIES COMPILE_DE
 target_link_options(acausim_engine INTERFACE "$<INSTALL_INTERFACE:LINKER:-rpath,$<INSTALL_PREFIX>/${CMAKE_INSTALL_LIBDIR}/acausim>")
 target_link_libraries(acausim_engine
   PUBLIC Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE SuiteSparse::KLU SUNDIALS::idas SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
-          SUNDIALS::sunmatrixsparse SUNDIALS::sunmatrixdense $<BUILD_INTERFACE:Eigen3::Eigen>
+  PRIVATE SuiteSparse::KLU ${ACAUSIM_SUNDIALS_TARGETS} $<BUILD_INTERFACE:Eigen3::Eigen>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # ---- components: the modelling libraries; know nothing of IDA ----
@@ -166,6 +190,7 @@ target_link_libraries(acausim_all INTERFACE acausim_cli acausim_workprecision ac
 if(ACAUSIM_BUILD_APPS)
   add_executable(acausim apps/acausim/main.cpp)
   target_link_libraries(acausim PRIVATE acausim_cli acausim_models)
+  acausim_link_static_runtime(acausim)
 endif()
 
 if(ACAUSIM_INSTALL)

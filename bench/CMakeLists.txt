@@ -9,9 +9,14 @@ find_package(SUNDIALS REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmat
 
 # The hand-written reference (bench/ChainReference.h) under CVODE as a lean program of its
 # own (no acausim library), run in fresh processes by acausim_chain_cvode_bench.
+# Linked as the acausim program is (SUNDIALS's static archives and the static C++ runtime by
+# default: ACAUSIM_SUNDIALS_LINKAGE, acausim_link_static_runtime), so that the process times compare the programs, not the ways of linking them.
 add_executable(acausim_chain_reference chain_reference.cpp)
-target_link_libraries(acausim_chain_reference PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
-                      SUNDIALS::sunmatrixdense SUNDIALS::sunnonlinsolfixedpoint Eigen3::Eigen)
+target_link_libraries(acausim_chain_reference PRIVATE SUNDIALS::cvode${ACAUSIM_SUNDIALS_LINKAGE}
+                      SUNDIALS::nvecserial${ACAUSIM_SUNDIALS_LINKAGE} SUNDIALS::sunlinsoldense${ACAUSIM_SUNDIALS_LINKAGE}
+                      SUNDIALS::sunmatrixdense${ACAUSIM_SUNDIALS_LINKAGE}
+                      SUNDIALS::sunnonlinsolfixedpoint${ACAUSIM_SUNDIALS_LINKAGE} Eigen3::Eigen)
+acausim_link_static_runtime(acausim_chain_reference)
 target_include_directories(acausim_chain_reference PRIVATE ${PROJECT_SOURCE_DIR})
 add_executable(acausim_chain_cvode_bench chain_cvode_bench.cpp)
 target_link_libraries(acausim_chain_cvode_bench PRIVATE acausim::acausim)
