@@ -33,7 +33,7 @@ acausim_add_test(test_engine_solve SOURCES engine/solve/test_simulation.cpp engi
                                            engine/solve/test_initialization.cpp engine/solve/test_sensitivities.cpp)
 target_link_libraries(test_engine_solve PRIVATE Eigen3::Eigen)  # dense references in test_jacobian_assembly
 acausim_add_test(test_engine_io SOURCES engine/io/test_mat_writer.cpp engine/io/test_atomic_file.cpp engine/io/test_linear_model_files.cpp
-                 engine/io/test_json_writer.cpp)
+                 engine/io/test_json_writer.cpp engine/io/test_decimal_text.cpp)
 # libmatio: the reference implementation the .mat writer and reader are checked against.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)

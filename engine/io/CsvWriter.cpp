@@ -1,19 +1,16 @@
 #include "acausim/engine/io/CsvWriter.h"
 
-#include <charconv>
-
+#include "acausim/engine/io/DecimalText.h"
 #include "acausim/engine/io/OutputError.h"
 
 namespace acausim {
 
 namespace {
 
-// printf's "%.15g", which the files have always had (std::to_chars in the general format
-// with a precision is specified to give exactly that text).
+// printf's "%.15g", which the files have always had (engine/io/DecimalText.h).
 void appendNumber(std::string& line, double v) {
-  char buffer[32];
-  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 15);
-  line.append(buffer, r.ptr);
+  char buffer[kGeneral15Capacity];
+  line.append(buffer, writeGeneral15(buffer, v));
 }
 
 }  // namespace
