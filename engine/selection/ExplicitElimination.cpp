@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
+#include <span>
 #include <string>
 #include <tuple>
 #include <unordered_set>
@@ -26,6 +27,28 @@ double valueAt(const Expression& e, const std::vector<double>& parameters) {
     throw std::logic_error("explicit elimination: a run-constant coefficient with a non-parameter leaf");
   });
 }
+
+// Lists per row in one array (compressed rows): count() each element's row, allocate(),
+// then add() the elements; rows keep the order in which they were added.
+template <class Element>
+class CompressedRows {
+ public:
+  explicit CompressedRows(int rowCount) : start_(static_cast<std::size_t>(rowCount) + 1, 0) {}
+  void count(int row) { ++start_[static_cast<std::size_t>(row) + 1]; }
+  void allocate() {
+    for (std::size_t r = 1; r < start_.size(); ++r) start_[r] += start_[r - 1];
+    elements_.resize(static_cast<std::size_t>(start_.back()));
+    fill_.assign(start_.begin(), start_.end() - 1);
+  }
+  void add(int row, const Element& element) { elements_[static_cast<std::size_t>(fill_[row]++)] = element; }
+  std::span<const Element> operator[](int row) const {
+    return {elements_.data() + start_[row], static_cast<std::size_t>(start_[row + 1] - start_[row])};
+  }
+
+ private:
+  std::vector<int> start_, fill_;
+  std::vector<Element> elements_;
+};
 
 // The distinct values of a concatenation of patterns, sorted: duplicates are dropped by a
 // mark per value before the sort (the concatenations are several times longer than their
@@ -60,22 +83,32 @@ std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const Com
   const int modelRows = full.modelEquations;
   const long long variableCount = model.variableCount();
 
-  // Row-wise view of the full iteration matrix's pattern.
-  std::vector<std::vector<Entry>> rows(static_cast<std::size_t>(n));
-  for (int c = 0; c < n; ++c)
-    for (int p = full.columnStart[c]; p < full.columnStart[c + 1]; ++p) rows[full.rowIndex[p]].push_back({c, p});
+  // Row-wise view of the full iteration matrix's pattern (compressed rows: one allocation,
+  // not one per row, as this runs at the start of a model's first run).
+  const CompressedRows<Entry> rows = [&] {
+    CompressedRows<Entry> view(n);
+    for (int p = 0; p < full.columnStart[n]; ++p) view.count(full.rowIndex[p]);
+    view.allocate();
+    for (int c = 0; c < n; ++c)
+      for (int p = full.columnStart[c]; p < full.columnStart[c + 1]; ++p) view.add(full.rowIndex[p], {c, p});
+    return view;
+  }();
 
   // Forward sweep: an equation whose algebraic unknowns are all known but one can give that
   // one, if its coefficient is constant and nonzero.
   auto algebraic = [&](int c) { return !full.unknownIsDifferential[c]; };
   std::vector<int> unknownCount(static_cast<std::size_t>(n), 0);
-  std::vector<std::vector<int>> rowsOfColumn(static_cast<std::size_t>(n));
+  CompressedRows<int> rowsOfColumn(n);
   for (int r = 0; r < modelRows; ++r)
     for (const Entry& e : rows[r])
       if (algebraic(e.column)) {
         ++unknownCount[r];
-        rowsOfColumn[e.column].push_back(r);
+        rowsOfColumn.count(e.column);
       }
+  rowsOfColumn.allocate();
+  for (int r = 0; r < modelRows; ++r)
+    for (const Entry& e : rows[r])
+      if (algebraic(e.column)) rowsOfColumn.add(e.column, r);
   std::vector<char> known(static_cast<std::size_t>(n), 0), used(static_cast<std::size_t>(n), 0);
   // Equations that read y' (directly, or through an unknown eliminated from y') give values
   // only as accurate as IDA's y', which its error test does not control; when a variable can
