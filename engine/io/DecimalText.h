@@ -3,8 +3,8 @@
 //
 // writeGeneral15 writes exactly the characters printf's "%.15g" writes (the CSV format the
 // files have always had: 15 significant digits, trailing zeros dropped, exponent from 1e-5
-// down and from 1e15 up), about five times faster than std::to_chars with a precision,
-// which was a quarter of a short run's instructions (the 2-link chain's 11,000 numbers).
+// down and from 1e15 up), about twice as fast as std::to_chars with a precision (25 against
+// 55 ns a number), which was a quarter of a short run's instructions (the 2-link chain's 11,000).
 //
 // How: for 1e-5 <= |v| < 1e30 (nearly every value a simulation writes) the 15 digits are
 // computed exactly in 128-bit integer arithmetic. v = m 2^e, and with E = floor(log10 |v|)

@@ -4,8 +4,8 @@
 // ACM TOMS 37(3), 2010): block triangular form, AMD ordering of each block, partial
 // pivoting. For the Newton steps of consistent initialization (engine/solve/Initialization),
 // where Eigen's supernodal SparseLU, built for large matrices with dense blocks, took most
-// of a chain's initialization: its analysis and factorization cost four times what KLU's do
-// on these matrices, whose blocks are a few unknowns each.
+// of a chain's initialization: its analysis and factorization took about three times the
+// instructions of KLU's on these matrices, whose blocks are a few unknowns each.
 //
 // The matrix is given in compressed columns (columnStart: n + 1 offsets, rowIndex and value:
 // one per entry; rows within a column in any order, no duplicates).
