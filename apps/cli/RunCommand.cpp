@@ -101,10 +101,11 @@ int runCommand(const ModelRegistry& models, const std::vector<std::string>& args
     std::vector<MatParameter> matParameters;
     for (int p = 0; p < run.model->parameterCount(); ++p)
       matParameters.push_back({run.model->system().parameters[p].name, values[p], run.model->system().parameters[p].description});
-    mat = std::make_unique<MatWriter>(a.out, matParameters);
+    // A single run records no checksum of its result (a sweep's records do, for --resume).
+    mat = std::make_unique<MatWriter>(a.out, matParameters, FileChecksum::Skip);
     if (!mat->error().empty()) throw OutputError(mat->error());
   } else if (a.format == ResultFormat::Csv) {
-    csv = std::make_unique<CsvWriter>(a.out);
+    csv = std::make_unique<CsvWriter>(a.out, FileChecksum::Skip);
   }
   std::vector<ResultSink*> sinks{&table};
   if (csv) sinks.push_back(csv.get());

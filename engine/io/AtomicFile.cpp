@@ -128,12 +128,13 @@ void AtomicFile::overwrite(std::uint64_t offset, const void* data, std::size_t s
   }
 }
 
-FileFacts AtomicFile::commit() {
+FileFacts AtomicFile::commit(FileChecksum checksum) {
   if (committed_) throw OutputError("'" + path_ + "' is committed already");
   if (fd_ < 0) throw OutputError("writing '" + path_ + "' after it was closed");
   flush();
   if (::fsync(fd_) != 0) fail("flushing", errno);
-  // The check: the file holds exactly the bytes written, and their checksum is read back.
+  // The check: the file holds exactly the bytes written, and (FileChecksum::Compute) their
+  // checksum is read back.
   FileFacts facts;
   {
     struct stat info {};
@@ -143,18 +144,22 @@ FileFacts AtomicFile::commit() {
       discard();
       throw OutputError("'" + path_ + "' holds " + holds + " bytes after writing " + std::to_string(written_));
     }
-    std::vector<char> block(kBufferSize);
-    std::uint64_t hash = 0xcbf29ce484222325ULL, offset = 0;
-    for (;;) {
-      const ssize_t n = ::pread(fd_, block.data(), block.size(), static_cast<off_t>(offset));
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) fail("reading back", errno);
-      if (n == 0) break;
-      hash = fnv1a64(block.data(), static_cast<std::size_t>(n), hash);
-      offset += static_cast<std::uint64_t>(n);
+    if (checksum == FileChecksum::Compute) {
+      std::vector<char> block(kBufferSize);
+      std::uint64_t hash = 0xcbf29ce484222325ULL, offset = 0;
+      for (;;) {
+        const ssize_t n = ::pread(fd_, block.data(), block.size(), static_cast<off_t>(offset));
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) fail("reading back", errno);
+        if (n == 0) break;
+        hash = fnv1a64(block.data(), static_cast<std::size_t>(n), hash);
+        offset += static_cast<std::uint64_t>(n);
+      }
+      if (offset != written_) fail("reading back", EIO);
+      facts = {written_, hash};
+    } else {
+      facts = {written_, 0};
     }
-    if (offset != written_) fail("reading back", EIO);
-    facts = {written_, hash};
   }
   const int fd = fd_;
   fd_ = -1;

@@ -28,6 +28,12 @@ struct FileFacts {
   bool operator==(const FileFacts&) const = default;
 };
 
+/// Whether commit() reads the file back for its checksum. A sweep records it (so that --resume
+/// can tell a complete series file from a replaced one); a single run has no use for it, and
+/// FNV-1a's byte-serial hash of a 1.6 MB CSV (a 20-rod chain's 101 rows) costs about 3 ms, a
+/// tenth of such a run. The size is checked either way.
+enum class FileChecksum { Compute, Skip };
+
 /// The FNV-1a 64-bit hash (Fowler, Noll, Vo) of `size` bytes, continuing from `hash`.
 std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL);
 
@@ -49,8 +55,9 @@ class AtomicFile {
   std::uint64_t size() const { return written_ + buffer_.size(); }
 
   /// Flush, fsync, check, rename onto path(), fsync the directory. Throws OutputError (the
-  /// temporary is then removed and nothing is renamed).
-  FileFacts commit();
+  /// temporary is then removed and nothing is renamed). With FileChecksum::Skip the facts'
+  /// checksum is 0.
+  FileFacts commit(FileChecksum checksum = FileChecksum::Compute);
   /// Removes the temporary (nothing appears under path()). Never throws.
   void discard() noexcept;
 

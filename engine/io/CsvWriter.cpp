@@ -5,17 +5,8 @@
 
 namespace acausim {
 
-namespace {
-
-// printf's "%.15g", which the files have always had (engine/io/DecimalText.h).
-void appendNumber(std::string& line, double v) {
-  char buffer[kGeneral15Capacity];
-  line.append(buffer, writeGeneral15(buffer, v));
-}
-
-}  // namespace
-
-CsvWriter::CsvWriter(const std::string& path) : path_(path), file_(std::make_unique<AtomicFile>(path)) {}
+CsvWriter::CsvWriter(const std::string& path, FileChecksum checksum)
+    : path_(path), file_(std::make_unique<AtomicFile>(path)), checksum_(checksum) {}
 
 CsvWriter::~CsvWriter() = default;  // an uncommitted temporary is removed by the AtomicFile
 
@@ -41,21 +32,23 @@ void CsvWriter::begin(const std::vector<OutputColumn>& columns) {
 }
 
 void CsvWriter::row(double time, const std::vector<double>& values) {
-  line_.clear();
-  appendNumber(line_, time);
+  // Numbers in printf's "%.15g", which the files have always had (engine/io/DecimalText.h),
+  // written in place: room for the longest of each, then the line cut to what was written.
+  line_.resize((values.size() + 1) * (kGeneral15Capacity + 1) + 1);
+  char* p = writeGeneral15(line_.data(), time);
   for (double v : values) {
-    line_.push_back(',');
-    appendNumber(line_, v);
+    *p++ = ',';
+    p = writeGeneral15(p, v);
   }
-  line_.push_back('\n');
-  append(line_.data(), line_.size());
+  *p++ = '\n';
+  append(line_.data(), static_cast<std::size_t>(p - line_.data()));
   ++rows_;
 }
 
 void CsvWriter::end() {
   if (!file_ || committed_) return;
   try {
-    facts_ = file_->commit();
+    facts_ = file_->commit(checksum_);
     committed_ = true;
   } catch (const std::exception& e) {
     error_ = e.what();

@@ -17,8 +17,9 @@ namespace acausim {
 
 class CsvWriter : public ResultSink {
  public:
-  /// Creates the temporary; throws OutputError naming the path if it cannot.
-  explicit CsvWriter(const std::string& path);
+  /// Creates the temporary; throws OutputError naming the path if it cannot. `checksum`:
+  /// whether end() reads the file back for facts().checksum (engine/io/AtomicFile.h).
+  explicit CsvWriter(const std::string& path, FileChecksum checksum = FileChecksum::Compute);
   ~CsvWriter() override;
   void begin(const std::vector<OutputColumn>& columns) override;
   /// Throws OutputError when the write fails.
@@ -31,7 +32,7 @@ class CsvWriter : public ResultSink {
   const std::string& error() const { return error_; }
   /// True once end() has put the complete file in place.
   bool committed() const { return committed_; }
-  /// Size and checksum of the committed file.
+  /// Size and checksum of the committed file (checksum 0 with FileChecksum::Skip).
   const FileFacts& facts() const { return facts_; }
   /// Data rows written so far.
   std::size_t rows() const { return rows_; }
@@ -45,6 +46,7 @@ class CsvWriter : public ResultSink {
   std::size_t rows_ = 0;
   std::string error_;
   bool committed_ = false;
+  FileChecksum checksum_;
   FileFacts facts_;
 };
 

@@ -6,11 +6,12 @@
 // down and from 1e15 up), about twice as fast as std::to_chars with a precision (25 against
 // 55 ns a number), which was a quarter of a short run's instructions (the 2-link chain's 11,000).
 //
-// How: for 1e-5 <= |v| < 1e30 (nearly every value a simulation writes) the 15 digits are
-// computed exactly in 128-bit integer arithmetic. v = m 2^e, and with E = floor(log10 |v|)
-// the integer q = round(v 10^(14-E)) is m 10^(14-E) / 2^-e (a shift) or m 2^e / 10^(E-14)
-// (a division), rounded to nearest with ties to even as printf does in the default
-// rounding mode; every other value (zero, subnormal, tiny, huge, infinite, NaN) is left to
+// How: for 1e-24 <= |v| < 1e30 (nearly every value a simulation writes) the 15 digits are
+// computed exactly in integer arithmetic. v = m 2^e, and with E = floor(log10 |v|) the
+// integer q = round(v 10^(14-E)) is m 10^(14-E) / 2^-e (a product of up to 180 bits in
+// three 64-bit limbs, shifted) or m 2^e / 10^(E-14) (a 128-bit division), rounded to
+// nearest with ties to even as printf does in the default rounding mode; zero is written
+// directly, and every other value (subnormal, tiny, huge, infinite, NaN) is left to
 // std::to_chars, which gives printf's text too.
 
 namespace acausim {

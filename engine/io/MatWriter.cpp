@@ -43,8 +43,8 @@ std::vector<char> stringColumns(const std::vector<std::string>& strings, std::si
 
 }  // namespace
 
-MatWriter::MatWriter(std::string path, std::vector<MatParameter> parameters)
-    : path_(std::move(path)), parameters_(std::move(parameters)) {
+MatWriter::MatWriter(std::string path, std::vector<MatParameter> parameters, FileChecksum checksum)
+    : path_(std::move(path)), parameters_(std::move(parameters)), checksum_(checksum) {
   try {
     file_ = std::make_unique<AtomicFile>(path_);
   } catch (const OutputError& e) {
@@ -146,7 +146,7 @@ void MatWriter::end() {
     const std::size_t n1 = parameters_.size() + 1;
     file_->overwrite(data1Offset_, &firstTime_, sizeof firstTime_);
     file_->overwrite(data1Offset_ + n1 * sizeof(double), &lastTime_, sizeof lastTime_);
-    facts_ = file_->commit();
+    facts_ = file_->commit(checksum_);
     written_ = true;
     error_.clear();
   } catch (const std::exception& e) {

@@ -43,8 +43,10 @@ struct MatParameter {
 class MatWriter : public ResultSink {
  public:
   /// `parameters` go to data_1 as constant columns. Creates the temporary; if it cannot,
-  /// error() says why at once (and begin/end do nothing).
-  explicit MatWriter(std::string path, std::vector<MatParameter> parameters = {});
+  /// error() says why at once (and begin/end do nothing). `checksum`: whether end() reads
+  /// the file back for facts().checksum (engine/io/AtomicFile.h).
+  explicit MatWriter(std::string path, std::vector<MatParameter> parameters = {},
+                     FileChecksum checksum = FileChecksum::Compute);
   ~MatWriter() override;
   void begin(const std::vector<OutputColumn>& columns) override;
   /// Throws OutputError when the write fails.
@@ -55,7 +57,7 @@ class MatWriter : public ResultSink {
   /// Empty if the file was (or so far is being) written; otherwise what went wrong, naming it.
   const std::string& error() const { return error_; }
   bool written() const { return written_; }
-  /// Size and checksum of the committed file.
+  /// Size and checksum of the committed file (checksum 0 with FileChecksum::Skip).
   const FileFacts& facts() const { return facts_; }
   std::size_t rows() const { return rows_; }
 
@@ -73,6 +75,7 @@ class MatWriter : public ResultSink {
   bool begun_ = false;
   std::string error_;
   bool written_ = false;
+  FileChecksum checksum_;
   FileFacts facts_;
 };
 

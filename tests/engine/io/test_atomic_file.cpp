@@ -71,6 +71,34 @@ TEST(AtomicFile, AppearsOnlyWhenCommittedWithItsSizeAndChecksum) {
   EXPECT_EQ(fnv1a64("a", 1), 0xaf63dc4c8601ec8cULL);
 }
 
+TEST(AtomicFile, WithoutChecksumTheFileIsTheSameAndItsSizeStillChecked) {
+  const std::string dir = freshDir("nochecksum"), path = dir + "/a.txt";
+  std::string text;
+  for (int i = 0; i < 20000; ++i) text += std::to_string(i) + "\n";
+  AtomicFile file(path);
+  file.write(text);
+  const FileFacts facts = file.commit(FileChecksum::Skip);
+  EXPECT_EQ(facts.bytes, text.size());
+  EXPECT_EQ(facts.checksum, 0u);
+  EXPECT_EQ(readAll(path), text);
+  EXPECT_EQ(readFileFacts(path)->checksum, fnv1a64(text.data(), text.size()));
+  EXPECT_EQ(entries(dir), 1u);
+  // A write the disk refuses fails the same way with or without the checksum.
+  const std::string full = dir + "/full.txt";
+  {
+    InjectedWriteFailure diskFull(100, ENOSPC);
+    AtomicFile refused(full);
+    EXPECT_THROW(
+        {
+          refused.write(text);
+          refused.commit(FileChecksum::Skip);
+        },
+        OutputError);
+  }
+  EXPECT_FALSE(fs::exists(full));
+  EXPECT_EQ(entries(dir), 1u);
+}
+
 TEST(AtomicFile, AnUncommittedFileLeavesNothing) {
   const std::string dir = freshDir("uncommitted");
   {

@@ -59,7 +59,7 @@ TEST(DecimalText, RandomBitPatternsMatchPrintf) {
 
 TEST(DecimalText, ValuesOverTheExactRangeMatchPrintf) {
   std::mt19937_64 random(7);
-  std::uniform_real_distribution<double> decade(-7.0, 32.0);
+  std::uniform_real_distribution<double> decade(-27.0, 32.0);
   Comparison comparison;
   for (int i = 0; i < 400000; ++i) {
     const double v = std::pow(10.0, decade(random));
