@@ -120,7 +120,8 @@ minutes). The program is `bench/chain_cvode_bench.cpp`. The hand-written program
 in joint angles (`bench/ChainReference.h`, Featherstone's algorithm; tested against a
 Lagrangian dense formulation in `tests/bench/test_chain_reference.cpp`) under CVODE *BDF*
 (Newton, dense LU, difference-quotient Jacobian) and CVODE *Adams* (functional iteration), a
-program linking nothing of acausim. The error is that of the end state, max_i |q_i(1) -
+program linking nothing of acausim, linked as the acausim program is (SUNDIALS from its static
+archives, the static C++ runtime), so that the process times compare programs, not links. The error is that of the end state, max_i |q_i(1) -
 q_ref_i(1)| against CVODE BDF at rtol = atol = 1e-13; each program's *tol* (rtol = atol) is
 the loosest of 1e-3 ... 1e-12 that meets the target. *Process*: the wall time of a fresh
 process, start to exit (acausim: `acausim run chain --param n=N --t-end 1 --rtol T --atol T`,

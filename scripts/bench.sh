@@ -101,7 +101,11 @@ echo "bench.sh: running the hybrid and sweep benchmarks"
   echo "\`build/bench/acausim_process_start_bench\` (bench/process_start_bench.cpp): wall time per process"
   echo "of 200 starts each, against an empty process, and the shared libraries loaded at start. MPI"
   echo "is a plugin that only \`sweep --mpi\` loads and .mat files are written without libmatio, so"
-  echo "neither OpenMPI nor HDF5 is among them."
+  echo "neither OpenMPI nor HDF5 is among them; SUNDIALS and KLU are linked from their static archives"
+  echo "and the acausim program with the static C++ runtime (CMake options ACAUSIM_STATIC_SOLVERS and"
+  echo "ACAUSIM_STATIC_RUNTIME, both on by default), so only libc, libm and the loader remain. The CSV"
+  echo "run writes a 2-link chain's 101 rows of 112 columns and its run record (RESULT.run.json), each"
+  echo "fsynced and renamed into place (engine/io/AtomicFile.h)."
   echo
   "$build/bench/acausim_process_start_bench"
   echo
