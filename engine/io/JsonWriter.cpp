@@ -143,6 +143,18 @@ void JsonWriter::appendEscaped(std::string_view text) {
   static const char hex[] = "0123456789abcdef";
   out_.push_back('"');
   for (std::size_t i = 0; i < text.size();) {
+    // A run of characters that stand for themselves (nearly all of a name) in one append.
+    std::size_t plain = i;
+    while (plain < text.size()) {
+      const unsigned char p = static_cast<unsigned char>(text[plain]);
+      if (p < 0x20 || p >= 0x80 || p == '"' || p == '\\') break;
+      ++plain;
+    }
+    if (plain > i) {
+      out_.append(text.data() + i, plain - i);
+      i = plain;
+      continue;
+    }
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c >= 0x80) {
       const std::size_t length = utf8SequenceLength(text, i);
