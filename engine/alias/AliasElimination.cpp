@@ -1,5 +1,6 @@
 #include "acausim/engine/alias/AliasElimination.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -16,8 +17,19 @@ namespace {
 
 // residual = sum coefficient_i * variable_i + offset, offset free of variables.
 struct LinearForm {
-  std::map<int, double> coefficients;
+  // sorted by variable: a few terms, so a vector rather than a tree node per term
+  std::vector<std::pair<int, double>> coefficients;
   Expression offset = constant(0.0);
+  double& coefficient(int variable) {
+    auto at = std::lower_bound(coefficients.begin(), coefficients.end(), variable,
+                               [](const std::pair<int, double>& term, int v) { return term.first < v; });
+    if (at == coefficients.end() || at->first != variable) at = coefficients.insert(at, {variable, 0.0});
+    return at->second;
+  }
+  void clear() {
+    coefficients.clear();
+    offset = constant(0.0);
+  }
 };
 
 // Whether a sub-graph contains a Variable leaf, memoized over the sub-graphs of one residual
@@ -59,7 +71,7 @@ bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOcc
     return true;
   }
   switch (e.operation()) {
-    case Operation::Variable: form.coefficients[static_cast<int>(e.index())] += scale; return true;
+    case Operation::Variable: form.coefficient(static_cast<int>(e.index())) += scale; return true;
     case Operation::Add:
       return linearForm(e.argument(0), scale, form, hasVariable, budget - 1) && linearForm(e.argument(1), scale, form, hasVariable, budget - 1);
     case Operation::Subtract:
@@ -98,7 +110,7 @@ int keepScore(const FlatVariable& v) {
 
 }  // namespace
 
-AliasResult eliminateAliases(const FlatSystem& input) {
+AliasResult eliminateAliases(FlatSystem input) {
   const int n = static_cast<int>(input.variables.size());
   std::vector<AliasLink> link(n);
   for (int i = 0; i < n; ++i) link[i].representative = i;
@@ -114,9 +126,13 @@ AliasResult eliminateAliases(const FlatSystem& input) {
 
   std::vector<bool> removedEquation(input.equations.size(), false);
   int removed = 0;
+  // One memo of variable occurrence for all residuals: `input` keeps their nodes alive, and
+  // a node shared by several residuals is walked once.
+  VariableOccurrence hasVariable;
+  LinearForm form;
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
-    LinearForm form;
-    if (!linearForm(input.equations[k].residual, 1.0, form)) continue;
+    form.clear();
+    if (!linearForm(input.equations[k].residual, 1.0, form, hasVariable)) continue;
     std::vector<std::pair<int, double>> terms;
     for (const auto& [v, c] : form.coefficients)
       if (c != 0.0) terms.push_back({v, c});
@@ -175,13 +191,13 @@ AliasResult eliminateAliases(const FlatSystem& input) {
   // Build the reduced system: kept base variables first, derivatives created as needed.
   AliasResult result;
   FlatSystem& out = result.system;
-  out.parameters = input.parameters;
-  out.discretes = input.discretes;
-  out.components = input.components;
+  out.parameters = std::move(input.parameters);
+  out.discretes = std::move(input.discretes);
+  out.components = std::move(input.components);
   std::vector<int> newIndex(n, -1);
   for (int v = 0; v < n; ++v) {
     if (input.variables[v].derivativeOf >= 0 || link[v].representative != v) continue;
-    FlatVariable copy = attributes[v];
+    FlatVariable copy = std::move(attributes[v]);  // map() below reads the attributes of derivatives only
     copy.derivative = -1;
     copy.derivativeOf = -1;
     newIndex[v] = static_cast<int>(out.variables.size());
@@ -230,14 +246,14 @@ AliasResult eliminateAliases(const FlatSystem& input) {
   });
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
     if (removedEquation[k]) continue;
-    FlatEquation e = input.equations[k];
+    FlatEquation e = std::move(input.equations[k]);
     e.residual = substitution(e.residual);
-    out.equations.push_back(e);
+    out.equations.push_back(std::move(e));
   }
   // When-clauses: expressions follow the substitution; reinit(v, value) of an eliminated
   // v = s*w + o becomes reinit(w, (value - o)/s).
-  for (const FlatWhen& w : input.whens) {
-    FlatWhen copy = w;
+  for (FlatWhen& w : input.whens) {
+    FlatWhen copy = std::move(w);
     for (auto& b : copy.branches) {
       b.condition = substitution(b.condition);
       for (auto& a : b.actions) {
@@ -246,19 +262,20 @@ AliasResult eliminateAliases(const FlatSystem& input) {
         const Expression target = map(a.target);
         LinearForm form;
         if (!linearForm(target, 1.0, form) || form.coefficients.size() != 1 || std::fabs(form.coefficients.begin()->second) != 1.0)
-          throw ModelDefinitionError("reinit(" + input.variables[a.target].name + ", ...) in '" + (w.component.empty() ? "(model)" : w.component) +
+          throw ModelDefinitionError("reinit(" + input.variables[a.target].name + ", ...) in '" + (copy.component.empty() ? "(model)" : copy.component) +
                                      "': the variable is fixed by the equations (it is " + out.text(target) + "), it cannot be re-initialized");
         const double s = form.coefficients.begin()->second;
         a.target = form.coefficients.begin()->first;
         a.value = (a.value - form.offset) * (1.0 / s);
       }
     }
-    out.whens.push_back(copy);
+    out.whens.push_back(std::move(copy));
   }
   // Start values are parameter expressions: unaffected. Report removed base variables.
   for (int v = 0; v < n; ++v) {
     if (input.variables[v].derivativeOf >= 0 || newIndex[v] >= 0) continue;
-    result.aliases.push_back({input.variables[v], map(v)});
+    const Expression value = map(v);
+    result.aliases.push_back({std::move(input.variables[v]), value});
   }
   result.removedEquations = removed;
   return result;

@@ -27,6 +27,8 @@ struct AliasResult {
   int removedEquations = 0;
 };
 
-AliasResult eliminateAliases(const FlatSystem& system);
+/// Takes the system by value: its equations, parameters and names move into the result
+/// (pass an rvalue, as the compiler does, to spare the copy).
+AliasResult eliminateAliases(FlatSystem system);
 
 }  // namespace acausim

@@ -158,8 +158,7 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
   clock = std::chrono::steady_clock::now();
   AliasResult aliasResult;
   if (options.eliminateAliases) {
-    aliasResult = eliminateAliases(flat);
-    flat = FlatSystem{};  // its graph is not needed any more: free it before the next stages peak
+    aliasResult = eliminateAliases(std::move(flat));  // the flat graph is freed as the stage returns
   } else {
     aliasResult.system = std::move(flat);
   }

@@ -6,9 +6,10 @@ namespace acausim {
 
 std::vector<JacobianEntry> symbolicJacobian(const FlatSystem& system) {
   std::vector<JacobianEntry> entries;
+  GradientSweeper gradientOf(Operation::Variable);
   for (std::size_t e = 0; e < system.equations.size(); ++e) {
     // One reverse sweep per residual gives all of its partials (engine/expr/Gradient.h).
-    for (auto& [variable, partial] : gradient(system.equations[e].residual, Operation::Variable))
+    for (auto& [variable, partial] : gradientOf(system.equations[e].residual))
       entries.push_back({static_cast<int>(e), static_cast<int>(variable), std::move(partial)});
   }
   return entries;

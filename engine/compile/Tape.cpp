@@ -108,20 +108,25 @@ done:
 }
 
 int TapeBuilder::slotOf(const Expression& root) {
-  // Iterative post-order walk: graphs from symbolic differentiation can be deep.
-  std::vector<std::pair<const Expression*, bool>> stack{{&root, false}};
+  if (const int* known = memo_.find(root.get())) return *known;
+  // Iterative post-order walk: graphs from symbolic differentiation can be deep. The stack
+  // is the builder's, kept from one output to the next.
+  std::vector<std::pair<const ExpressionNode*, bool>>& stack = walk_;
+  stack.clear();
+  stack.push_back({root.get(), false});
   while (!stack.empty()) {
-    auto [e, expanded] = stack.back();
-    const ExpressionNode* node = e->get();
-    if (memo_.contains(node)) {
-      stack.pop_back();
-      continue;
-    }
-    if (!expanded && !node->arguments.empty()) {
-      stack.back().second = true;
-      for (const auto& a : node->arguments)
-        if (!memo_.contains(a.get())) stack.push_back({&a, false});
-      continue;
+    auto [node, expanded] = stack.back();
+    if (!expanded) {
+      if (memo_.contains(node)) {
+        stack.pop_back();
+        continue;
+      }
+      if (!node->arguments.empty()) {
+        stack.back().second = true;
+        for (const auto& a : node->arguments)
+          if (!memo_.contains(a.get())) stack.push_back({a.get(), false});
+        continue;
+      }
     }
     stack.pop_back();
     int slot;
@@ -143,7 +148,7 @@ int TapeBuilder::slotOf(const Expression& root) {
         if (node->arguments.empty()) {  // Variable, Parameter, Time, Discrete, Mode, ...: an input
           slot = inputSlot_(*node);
           if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
-          const auto stored = storedSlot_.find(slot);
+          const auto stored = storedSlot_.empty() ? storedSlot_.end() : storedSlot_.find(slot);
           if (stored != storedSlot_.end()) slot = stored->second;  // a stored input: read the stored value
           else inputRead_[slot] = 1;
           break;

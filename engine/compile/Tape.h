@@ -123,6 +123,7 @@ class TapeBuilder {
   std::vector<Tape::Store> stores_;  // source slots provisional until build()
   std::unordered_map<int, int> storedSlot_;  // stored input slot -> the stored value's slot
   std::vector<char> inputRead_;              // input slots some instruction or output read
+  std::vector<std::pair<const ExpressionNode*, bool>> walk_;  // slotOf's stack (node, expanded)
 };
 
 }  // namespace acausim

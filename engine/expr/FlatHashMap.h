@@ -49,6 +49,22 @@ class FlatHashMap {
     }
   }
 
+  /// Empties the map but keeps its memory, for a walk that runs once per expression of a
+  /// system. Zeroing the table costs its size; that is paid for by the previous use if it
+  /// filled at least an eighth of it, and otherwise the table is dropped (the next insert
+  /// starts small), so one large expression does not make every later clear() large.
+  void clear() {
+    const std::size_t used = entries_.size();
+    entries_.clear();
+    if (table_.size() > 8 * std::max<std::size_t>(used, 8)) {
+      table_.clear();
+      mask_ = 0;
+      shift_ = 64;
+    } else {
+      std::fill(table_.begin(), table_.end(), 0u);
+    }
+  }
+
   /// Makes room for `expected` entries without growing.
   void reserve(std::size_t expected) {
     if (expected == 0) return;
@@ -65,6 +81,9 @@ class FlatHashMap {
     return static_cast<std::size_t>(h >> shift_);
   }
   void grow(std::size_t size) {
+    // the entries grow with the table (it holds at most size / 2), in one allocation per
+    // doubling instead of the vector's own doublings from one entry up
+    entries_.reserve(size / 2);
     table_.assign(size, 0);
     mask_ = size - 1;
     shift_ = 64;

@@ -43,12 +43,17 @@ bool descends(Operation operation) {
 
 // The distinct nodes of the graph that a sweep visits, every node after its arguments
 // (iterative post-order: derivative graphs are deep), and each node's position in it.
+// Refilled for every sweep; its buffers are kept (see ReverseSweep::Scratch).
 struct TopologicalOrder {
   std::vector<const Expression*> nodes;
   FlatHashMap<const ExpressionNode*, int, AddressHash> position;
+  std::vector<std::pair<const Expression*, bool>> stack;
 
-  explicit TopologicalOrder(const Expression& root) {
-    std::vector<std::pair<const Expression*, bool>> stack{{&root, false}};
+  void fill(const Expression& root) {
+    nodes.clear();
+    position.clear();
+    stack.clear();
+    stack.push_back({&root, false});
     while (!stack.empty()) {
       auto& [e, expanded] = stack.back();
       if (position.contains(e->get())) {
@@ -88,6 +93,13 @@ class ReverseSweep {
  public:
   explicit ReverseSweep(Operation kind) : kind_(kind) {}
 
+  // The partials of a whole expression (the memo is for the branches of conditionals,
+  // which belong to one expression: it is emptied first).
+  Partials ofRoot(const Expression& root) {
+    memo_.clear();
+    return sweep(root);
+  }
+
   // The partials of a sub-graph, memoized: a branch may be shared by several conditionals.
   std::shared_ptr<const Partials> of(const Expression& root) {
     if (const auto* found = memo_.find(root.get())) return found->second;
@@ -111,10 +123,29 @@ class ReverseSweep {
     }
   }
 
+  // The buffers of one sweep. A sweep of a conditional's branch runs inside the sweep that
+  // reached the conditional, so there is one set per nesting depth.
+  struct Scratch {
+    TopologicalOrder order;
+    std::vector<std::optional<Expression>> adjoint;  // empty: nothing arrived (zero)
+  };
+  struct Depth {  // takes the next set for the duration of one sweep
+    explicit Depth(ReverseSweep& s) : sweep(s) {
+      if (s.scratch_.size() == s.depth_) s.scratch_.push_back(std::make_unique<Scratch>());
+      scratch = s.scratch_[s.depth_++].get();
+    }
+    ~Depth() { --sweep.depth_; }
+    ReverseSweep& sweep;
+    Scratch* scratch;
+  };
+
   Partials sweep(const Expression& root) {
-    const TopologicalOrder order(root);
+    const Depth depth(*this);
+    TopologicalOrder& order = depth.scratch->order;
+    order.fill(root);
     const int count = static_cast<int>(order.nodes.size());
-    std::vector<std::optional<Expression>> adjoint(static_cast<std::size_t>(count));  // empty: nothing arrived (zero)
+    std::vector<std::optional<Expression>>& adjoint = depth.scratch->adjoint;
+    adjoint.assign(static_cast<std::size_t>(count), std::nullopt);
     auto hand = [&](const Expression& argument, const Expression& contribution) {
       if (contribution.isConstant(0.0)) return;
       std::optional<Expression>& sum = adjoint[order.of(argument)];
@@ -200,6 +231,8 @@ class ReverseSweep {
   }
 
   Operation kind_;
+  std::vector<std::unique_ptr<Scratch>> scratch_;
+  std::size_t depth_ = 0;
   // node -> (node kept alive, its partials)
   FlatHashMap<const ExpressionNode*, std::pair<Expression, std::shared_ptr<const Partials>>, AddressHash> memo_;
 };
@@ -208,7 +241,16 @@ class ReverseSweep {
 
 std::vector<std::pair<std::int64_t, Expression>> gradient(const Expression& root, Operation kind) {
   ReverseSweep sweep(kind);
-  return *sweep.of(root);
+  return sweep.ofRoot(root);
 }
+
+struct GradientSweeper::Sweep : ReverseSweep {
+  using ReverseSweep::ReverseSweep;
+};
+
+GradientSweeper::GradientSweeper(Operation kind) : sweep_(std::make_unique<Sweep>(kind)) {}
+GradientSweeper::~GradientSweeper() = default;
+
+std::vector<std::pair<std::int64_t, Expression>> GradientSweeper::operator()(const Expression& e) { return sweep_->ofRoot(e); }
 
 }  // namespace acausim

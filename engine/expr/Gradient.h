@@ -24,6 +24,7 @@
 // Mode leaf, so the relations left are evaluated, never watched.
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -36,5 +37,19 @@ namespace acausim {
 /// Other leaves (time, parameters when kind is Variable, event inputs) are held constant.
 /// Throws std::logic_error on Derivative or fused tape operations, as the forward mode does.
 std::vector<std::pair<std::int64_t, Expression>> gradient(const Expression& e, Operation kind);
+
+/// gradient() for many expressions in a row (every residual of a system), with the same
+/// results: the sweep's buffers are kept from one expression to the next instead of being
+/// allocated and grown again for each.
+class GradientSweeper {
+ public:
+  explicit GradientSweeper(Operation kind);
+  ~GradientSweeper();
+  std::vector<std::pair<std::int64_t, Expression>> operator()(const Expression& e);
+
+ private:
+  struct Sweep;
+  std::unique_ptr<Sweep> sweep_;
+};
 
 }  // namespace acausim

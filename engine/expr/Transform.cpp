@@ -83,14 +83,33 @@ bool anyNode(const Expression& e, Visit visit) {
 }
 }  // namespace
 
+void LeafCollector::collect(const Expression& e, Operation kind, std::vector<std::int64_t>& leaves) {
+  leaves.clear();
+  seen_.clear();
+  stack_.clear();
+  // Only inner nodes go through the table: a leaf is recorded each time it is reached and
+  // the duplicates are dropped by the sort, which is cheaper than a lookup per leaf.
+  auto reach = [&](const ExpressionNode* n) {
+    if (n->arguments.empty()) {
+      if (n->operation == kind) leaves.push_back(n->index);
+    } else if (seen_.insert(n, 1).second) {
+      stack_.push_back(n);
+    }
+  };
+  reach(e.get());
+  while (!stack_.empty()) {
+    const ExpressionNode* n = stack_.back();
+    stack_.pop_back();
+    for (const auto& a : n->arguments) reach(a.get());
+  }
+  std::sort(leaves.begin(), leaves.end());
+  leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+}
+
 std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind) {
+  LeafCollector collector;
   std::vector<std::int64_t> result;
-  anyNode(e, [&](const ExpressionNode& n) {
-    if (n.operation == kind && n.arguments.empty()) result.push_back(n.index);
-    return false;
-  });
-  std::sort(result.begin(), result.end());
-  result.erase(std::unique(result.begin(), result.end()), result.end());
+  collector.collect(e, kind, result);
   return result;
 }
 

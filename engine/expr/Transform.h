@@ -37,6 +37,19 @@ double evaluate(const Expression& e, const LeafValue& leafValue);
 
 /// Distinct leaf indices of one kind (Variable, Parameter or Symbol), sorted.
 std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind);
+
+/// collectLeaves for many expressions in a row (the incidence of every equation of a
+/// system): the walk's table and stack are kept from one expression to the next instead of
+/// being allocated and grown again for each.
+class LeafCollector {
+ public:
+  /// The distinct leaf indices of kind `kind` in `e`, sorted, into `leaves` (replaced).
+  void collect(const Expression& e, Operation kind, std::vector<std::int64_t>& leaves);
+
+ private:
+  FlatHashMap<const ExpressionNode*, char, AddressHash> seen_;  // inner nodes visited
+  std::vector<const ExpressionNode*> stack_;
+};
 /// True if the expression contains a leaf of that kind.
 bool containsLeaf(const Expression& e, Operation kind);
 /// True if no leaf of the expression can change during a simulation: constants and

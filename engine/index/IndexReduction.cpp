@@ -21,10 +21,12 @@ structure::StructuralSystem structureOf(const FlatSystem& system) {
   }
   s.equationDerivative.assign(system.equations.size(), -1);
   s.equationAntiderivative.assign(system.equations.size(), -1);
+  LeafCollector collector;
+  std::vector<std::int64_t> leaves;
+  s.incidence.reserve(system.equations.size());
   for (std::size_t e = 0; e < system.equations.size(); ++e) {
-    std::vector<int> row;
-    for (auto v : collectLeaves(system.equations[e].residual, Operation::Variable)) row.push_back(static_cast<int>(v));
-    s.incidence.push_back(row);
+    collector.collect(system.equations[e].residual, Operation::Variable, leaves);
+    s.incidence.emplace_back(leaves.begin(), leaves.end());
     const int from = system.equations[e].differentiatedFrom;
     if (from >= 0) {
       s.equationAntiderivative[e] = from;
