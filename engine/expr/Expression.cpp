@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,7 +21,7 @@ struct OperationInfo {
   int arity;
 };
 
-OperationInfo info(Operation operation) {
+constexpr OperationInfo info(Operation operation) {
   switch (operation) {
     case Operation::Constant: return {"constant", 0};
     case Operation::Symbol: return {"symbol", 0};
@@ -85,65 +86,68 @@ NodePointer newNode(Operation operation, double value, std::int64_t index, Expre
 
 // Algebraic identities applied at construction. They keep symbolic derivatives small
 // (most partial derivatives of mechanics equations are 0, 1 or a single factor).
-bool simplify(Operation op, const ExpressionArguments& a, Expression& out) {
+// (An optional rather than an out-parameter: a default Expression is the shared zero node,
+// whose reference count every makeNode call would otherwise touch.)
+std::optional<Expression> simplify(Operation op, const ExpressionArguments& a) {
   auto is = [&](std::size_t i, double v) { return a[i].isConstant(v); };
   switch (op) {
     case Operation::Add:
-      if (is(0, 0)) { out = a[1]; return true; }
-      if (is(1, 0)) { out = a[0]; return true; }
-      if (a[1].operation() == Operation::Negate) { out = a[0] - a[1].argument(0); return true; }
+      if (is(0, 0)) return a[1];
+      if (is(1, 0)) return a[0];
+      if (a[1].operation() == Operation::Negate) return a[0] - a[1].argument(0);
       break;
     case Operation::Subtract:
-      if (is(1, 0)) { out = a[0]; return true; }
-      if (is(0, 0)) { out = -a[1]; return true; }
-      if (a[0].sameNodeAs(a[1])) { out = constant(0.0); return true; }
-      if (a[1].operation() == Operation::Negate) { out = a[0] + a[1].argument(0); return true; }
+      if (is(1, 0)) return a[0];
+      if (is(0, 0)) return -a[1];
+      if (a[0].sameNodeAs(a[1])) return constant(0.0);
+      if (a[1].operation() == Operation::Negate) return a[0] + a[1].argument(0);
       break;
     case Operation::Multiply:
-      if (is(0, 0) || is(1, 0)) { out = constant(0.0); return true; }
-      if (is(0, 1)) { out = a[1]; return true; }
-      if (is(1, 1)) { out = a[0]; return true; }
-      if (is(0, -1)) { out = -a[1]; return true; }
-      if (is(1, -1)) { out = -a[0]; return true; }
+      if (is(0, 0) || is(1, 0)) return constant(0.0);
+      if (is(0, 1)) return a[1];
+      if (is(1, 1)) return a[0];
+      if (is(0, -1)) return -a[1];
+      if (is(1, -1)) return -a[0];
       break;
     case Operation::Divide:
-      if (is(0, 0)) { out = constant(0.0); return true; }
-      if (is(1, 1)) { out = a[0]; return true; }
-      if (is(1, -1)) { out = -a[0]; return true; }
+      if (is(0, 0)) return constant(0.0);
+      if (is(1, 1)) return a[0];
+      if (is(1, -1)) return -a[0];
       break;
     case Operation::Negate:
-      if (a[0].operation() == Operation::Negate) { out = a[0].argument(0); return true; }
+      if (a[0].operation() == Operation::Negate) return a[0].argument(0);
       break;
     case Operation::Power:
-      if (is(1, 1)) { out = a[0]; return true; }
-      if (is(1, 0)) { out = constant(1.0); return true; }
+      if (is(1, 1)) return a[0];
+      if (is(1, 0)) return constant(1.0);
       break;
     case Operation::IfThenElse:
-      if (a[1].sameNodeAs(a[2])) { out = a[1]; return true; }
+      if (a[1].sameNodeAs(a[2])) return a[1];
       // equal constant branches (the derivative of a switched law in a variable that
       // appears in neither branch: if c then 0 else 0)
-      if (a[1].isConstant() && a[2].isConstant() && a[1].constantValue() == a[2].constantValue()) { out = a[1]; return true; }
+      if (a[1].isConstant() && a[2].isConstant() && a[1].constantValue() == a[2].constantValue()) return a[1];
       break;
     case Operation::NoEvent:
-      if (a[0].isConstant() || a[0].operation() == Operation::NoEvent) { out = a[0]; return true; }
+      if (a[0].isConstant() || a[0].operation() == Operation::NoEvent) return a[0];
       break;
     default: break;
   }
-  return false;
+  return std::nullopt;
 }
 
 }  // namespace
 
 const char* operationName(Operation operation) { return info(operation).name; }
-int operationArity(Operation operation) {
-  // a table: the tape specializer and builder ask for every instruction
-  static const auto table = [] {
-    std::array<std::int8_t, 256> t{};
-    for (int k = 0; k < 256; ++k) t[k] = static_cast<std::int8_t>(info(static_cast<Operation>(k)).arity);
-    return t;
-  }();
-  return table[static_cast<std::uint8_t>(operation)];
-}
+namespace {
+// A table built at compile time: the tape specializer and builder and the factory ask for
+// every node (a function-local static would test its guard at each call).
+constexpr std::array<std::int8_t, 256> arityTable = [] {
+  std::array<std::int8_t, 256> t{};
+  for (int k = 0; k < 256; ++k) t[k] = static_cast<std::int8_t>(info(static_cast<Operation>(k)).arity);
+  return t;
+}();
+}  // namespace
+int operationArity(Operation operation) { return arityTable[static_cast<std::uint8_t>(operation)]; }
 bool isRelation(Operation operation) {
   return operation == Operation::Less || operation == Operation::LessEqual || operation == Operation::Greater ||
          operation == Operation::GreaterEqual;
@@ -170,13 +174,6 @@ NodePointer constantNode(double value) {
 Expression::Expression(double value) : node_(constantNode(value)) {}
 Expression::Expression(int value) : Expression(static_cast<double>(value)) {}
 
-Operation Expression::operation() const { return node_->operation; }
-bool Expression::isConstant() const { return node_->operation == Operation::Constant; }
-bool Expression::isConstant(double value) const { return isConstant() && node_->value == value; }
-double Expression::constantValue() const { return node_->value; }
-std::int64_t Expression::index() const { return node_->index; }
-std::size_t Expression::argumentCount() const { return node_->arguments.size(); }
-const Expression& Expression::argument(std::size_t i) const { return node_->arguments.at(i); }
 
 Expression constant(double value) { return Expression(value); }
 Expression time() { return makeLeaf(Operation::Time, -1); }
@@ -189,9 +186,8 @@ Expression makeLeaf(Operation operation, std::int64_t index) {
 
 void ExpressionArguments::tooMany() { throw std::logic_error("ExpressionArguments: more than three arguments"); }
 
-const Expression& ExpressionArguments::at(std::size_t i) const {
-  if (i >= count_) throw std::out_of_range("expression argument " + std::to_string(i) + " of " + std::to_string(count_));
-  return begin()[i];
+void ExpressionArguments::outOfRange(std::size_t i, std::size_t count) {
+  throw std::out_of_range("expression argument " + std::to_string(i) + " of " + std::to_string(count));
 }
 
 Expression makeNode(Operation operation, const std::vector<Expression>& arguments) {
@@ -214,8 +210,7 @@ Expression makeNode(Operation operation, ExpressionArguments arguments) {
     return constant(applyOperation(operation, x[0], x[1], x[2]));
   }
   if (operation == Operation::Derivative && arguments[0].isConstant()) return constant(0.0);
-  Expression simplified;
-  if (simplify(operation, arguments, simplified)) return simplified;
+  if (std::optional<Expression> simplified = simplify(operation, arguments)) return std::move(*simplified);
   return Expression(newNode(operation, 0.0, -1, std::move(arguments)));
 }
 

@@ -96,6 +96,8 @@ class Expression {
   Expression(int value);     // NOLINT
   explicit Expression(NodePointer node) : node_(std::move(node)) {}
 
+  // The accessors are inline (defined after ExpressionNode below): every graph walk of the
+  // compiler calls them per node, and out of line they were a tenth of its instructions.
   const ExpressionNode& node() const { return *node_; }
   const ExpressionNode* get() const { return node_.get(); }
   Operation operation() const;
@@ -180,6 +182,10 @@ class ExpressionArguments {
     count_ = 0;
   }
   [[noreturn]] static void tooMany();
+ public:
+  [[noreturn]] static void outOfRange(std::size_t i, std::size_t count);
+
+ private:
   alignas(Expression) unsigned char storage_[capacity * sizeof(Expression)];
   std::uint8_t count_ = 0;
 };
@@ -191,6 +197,21 @@ struct ExpressionNode {
   ExpressionArguments arguments;
   std::size_t depth = 0;        // longest path to a leaf; bounds recursion in printing
 };
+
+inline Operation Expression::operation() const { return node_->operation; }
+inline bool Expression::isConstant() const { return node_->operation == Operation::Constant; }
+inline bool Expression::isConstant(double value) const { return isConstant() && node_->value == value; }
+inline double Expression::constantValue() const { return node_->value; }
+inline std::int64_t Expression::index() const { return node_->index; }
+inline std::size_t Expression::argumentCount() const { return node_->arguments.size(); }
+inline const Expression& Expression::argument(std::size_t i) const {
+  if (i >= node_->arguments.size()) ExpressionArguments::outOfRange(i, node_->arguments.size());
+  return node_->arguments[i];
+}
+inline const Expression& ExpressionArguments::at(std::size_t i) const {
+  if (i >= count_) outOfRange(i, count_);
+  return begin()[i];
+}
 
 // ---- factory: every node is created here, with constant folding and identities ----
 Expression makeNode(Operation operation, ExpressionArguments arguments);

@@ -6,30 +6,25 @@
 
 namespace acausim {
 
-namespace {
-bool isRewritable(Operation op) {
-  return operationArity(op) == 0 || op == Operation::Derivative || op == Operation::Pre;
-}
-}  // namespace
-
 Expression Substitution::operator()(const Expression& e) {
   if (const auto* found = memo_.find(e.get())) return found->second;
-  Expression result = e;
-  bool done = false;
-  if (isRewritable(e.operation())) {
+  const ExpressionNode& n = e.node();
+  // Leaves, der() and pre() go to the callback (a node without arguments is a leaf).
+  if (n.arguments.empty() || n.operation == Operation::Derivative || n.operation == Operation::Pre) {
     if (auto replacement = rewrite_(e)) {
-      result = *replacement;
-      done = true;
+      memo_.insert(e.get(), std::make_pair(e, *replacement));
+      return std::move(*replacement);
     }
   }
-  if (!done && e.argumentCount() > 0) {
+  Expression result = e;
+  if (!n.arguments.empty()) {
     ExpressionArguments arguments;
     bool changed = false;
-    for (std::size_t i = 0; i < e.argumentCount(); ++i) {
-      arguments.push((*this)(e.argument(i)));
-      changed = changed || !arguments[i].sameNodeAs(e.argument(i));
+    for (const Expression& a : n.arguments) {
+      arguments.push((*this)(a));
+      changed = changed || !arguments[arguments.size() - 1].sameNodeAs(a);
     }
-    if (changed) result = makeNode(e.operation(), std::move(arguments));
+    if (changed) result = makeNode(n.operation, std::move(arguments));
   }
   memo_.insert(e.get(), std::make_pair(e, result));
   return result;
