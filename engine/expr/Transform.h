@@ -22,6 +22,9 @@ class Substitution {
  public:
   explicit Substitution(LeafRewriter rewrite) : rewrite_(std::move(rewrite)) {}
   Expression operator()(const Expression& e);
+  /// Forgets every rewritten node (as a new Substitution with the same callback, keeping
+  /// the memory): for rewriting many expressions each on its own, as substitute() does.
+  void clear() { memo_.clear(); }
 
  private:
   LeafRewriter rewrite_;

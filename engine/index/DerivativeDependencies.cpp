@@ -145,11 +145,14 @@ DerivativeDependencies combineDependentDerivativeRows(FlatSystem system) {
   // coefficients.
   std::vector<Row> rows(equationCount);
   std::vector<char> candidate(equationCount, 0);
+  LeafCollector collector;
+  std::vector<std::int64_t> leaves;
   for (int e = 0; e < equationCount; ++e) {
     const Expression& residual = system.equations[e].residual;
     bool constant = true;
     Row row;
-    for (auto v : collectLeaves(residual, Operation::Variable)) {
+    collector.collect(residual, Operation::Variable, leaves);
+    for (auto v : leaves) {
       if (system.variables[v].derivativeOf < 0) continue;
       const Expression a = partialDerivative(residual, Operation::Variable, v);
       if (!isRunConstant(a)) {

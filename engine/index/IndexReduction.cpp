@@ -88,12 +88,14 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
   structure::StructuralSystem s = structureOf(system);
   const int originalVariables = s.variableCount();
   const int originalEquations = s.equationCount();
-  const structure::StructuralSystem original = s;
   structure::PantelidesResult p = structure::pantelides(s);
   if (!p.success) {
     // `s` may have grown (the iteration limit stops Pantelides part-way) and no longer
     // matches the flat tables: name what is wrong on the original structure, with every
     // variable and derivative counted as an unknown (the matching Pantelides assumes).
+    // (The system is unchanged so far: its structure is made again here rather than copied
+    // before every Pantelides run for this path only.)
+    const structure::StructuralSystem original = structureOf(system);
     const structure::Matching all = structure::maximumMatching(original, std::vector<bool>(original.variableCount(), true));
     throw StructurallySingularError(unmatchedMessage(system, original, p.unmatchedEquations, all));
   }

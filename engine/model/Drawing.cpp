@@ -49,10 +49,17 @@ FlatDrawing takeDrawing(FlatSystem& flat) {
     }
     return std::nullopt;
   };
+  // Each expression rewritten on its own, as substitute() would, by one Substitution
+  // cleared in between (one callback and one memo's memory for the whole drawing).
+  Substitution substitution(compact);
+  auto rewritten = [&](const Expression& e) {
+    substitution.clear();
+    return substitution(e);
+  };
   for (auto& p : d.primitives) {
-    for (auto& c : p.coordinates) c = substitute(c, compact);
-    p.size = substitute(p.size, compact);
-    p.visible = substitute(p.visible, compact);
+    for (auto& c : p.coordinates) c = rewritten(c);
+    p.size = rewritten(p.size);
+    p.visible = rewritten(p.visible);
   }
   return d;
 }
@@ -63,30 +70,38 @@ std::vector<DrawingPrimitive> drawingOverColumns(const FlatDrawing& drawing, con
   for (std::size_t k = 0; k < columns.size(); ++k) column.emplace(columns[k], static_cast<int>(k));
   std::vector<DrawingPrimitive> out;
   out.reserve(drawing.primitives.size());
+  const DrawingPrimitive* current = nullptr;  // the primitive being rewritten, for messages
+  auto where = [&] { return current->component.empty() ? std::string("(model)") : current->component; };
+  auto toColumn = [&](const std::string& name) {
+    const auto found = column.find(name);
+    if (found == column.end())
+      throw ModelDefinitionError("the drawing of '" + where() + "' uses '" + name + "', which is not a result column");
+    return makeLeaf(Operation::Variable, found->second);
+  };
+  // Each expression rewritten on its own, as substitute() would, by one Substitution
+  // cleared in between.
+  Substitution substitution([&](const Expression& e) -> std::optional<Expression> {
+    switch (e.operation()) {
+      case Operation::Variable: return toColumn(drawing.variableNames.at(static_cast<std::size_t>(e.index())));
+      case Operation::Discrete: return toColumn(drawing.discreteNames.at(static_cast<std::size_t>(e.index())));
+      case Operation::Parameter:
+      case Operation::Time:
+      case Operation::Constant: return std::nullopt;
+      default:
+        throw ModelDefinitionError("the drawing of '" + where() + "' uses " + operationName(e.operation()) +
+                                   ", which a result row does not hold");
+    }
+  });
+  auto rewritten = [&](const Expression& e) {
+    substitution.clear();
+    return substitution(e);
+  };
   for (const auto& p : drawing.primitives) {
-    const std::string where = p.component.empty() ? "(model)" : p.component;
-    auto toColumn = [&](const std::string& name) {
-      const auto found = column.find(name);
-      if (found == column.end())
-        throw ModelDefinitionError("the drawing of '" + where + "' uses '" + name + "', which is not a result column");
-      return makeLeaf(Operation::Variable, found->second);
-    };
-    const LeafRewriter rewrite = [&](const Expression& e) -> std::optional<Expression> {
-      switch (e.operation()) {
-        case Operation::Variable: return toColumn(drawing.variableNames.at(static_cast<std::size_t>(e.index())));
-        case Operation::Discrete: return toColumn(drawing.discreteNames.at(static_cast<std::size_t>(e.index())));
-        case Operation::Parameter:
-        case Operation::Time:
-        case Operation::Constant: return std::nullopt;
-        default:
-          throw ModelDefinitionError("the drawing of '" + where + "' uses " + operationName(e.operation()) +
-                                     ", which a result row does not hold");
-      }
-    };
+    current = &p;
     DrawingPrimitive q = p;
-    for (auto& coordinate : q.coordinates) coordinate = substitute(coordinate, rewrite);
-    q.size = substitute(q.size, rewrite);
-    q.visible = substitute(q.visible, rewrite);
+    for (auto& coordinate : q.coordinates) coordinate = rewritten(coordinate);
+    q.size = rewritten(q.size);
+    q.visible = rewritten(q.visible);
     out.push_back(std::move(q));
   }
   return out;

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "acausim/engine/expr/Differentiation.h"
+#include "acausim/engine/expr/FlatHashMap.h"
 #include "acausim/engine/expr/Transform.h"
 #include "acausim/engine/model/ModelError.h"
 
@@ -53,12 +54,15 @@ class Flattener {
 
  private:
   void declare(const Component& c) {
+    // The path is made once per component (Component::path walks up to the root each time).
+    const std::string path = c.path();
+    const std::string prefix = path.empty() ? "" : path + ".";  // Component::prefix()
     ComponentCount count;
-    count.path = c.path().empty() ? "(model)" : c.path();
+    count.path = path.empty() ? "(model)" : path;
     for (const auto& d : c.variables()) {
       FlatVariable v;
-      v.name = c.prefix() + d.name;
-      v.component = c.path();
+      v.name = prefix + d.name;
+      v.component = path;
       v.unit = d.options.unit;
       v.description = d.options.description;
       v.fixed = d.options.fixed;
@@ -68,32 +72,32 @@ class Flattener {
       v.max = d.options.max;
       v.stateSelect = d.options.stateSelect;
       v.flow = d.flow;
-      symbols_[d.symbol] = {Operation::Variable, static_cast<int>(flat_.variables.size())};
-      flat_.variables.push_back(v);
+      declareSymbol(d.symbol, {Operation::Variable, static_cast<int>(flat_.variables.size())});
+      flat_.variables.push_back(std::move(v));
       startValues_.push_back(d.options.start);
       ++count.variables;
       if (d.flow) ++count.connectorFlows;
     }
     for (const auto& d : c.parameters()) {
       FlatParameter p;
-      p.name = c.prefix() + d.name;
-      p.component = c.path();
+      p.name = prefix + d.name;
+      p.component = path;
       p.unit = d.options.unit;
       p.description = d.options.description;
       p.min = d.options.min;
       p.max = d.options.max;
-      symbols_[d.symbol] = {Operation::Parameter, static_cast<int>(flat_.parameters.size())};
-      flat_.parameters.push_back(p);
+      declareSymbol(d.symbol, {Operation::Parameter, static_cast<int>(flat_.parameters.size())});
+      flat_.parameters.push_back(std::move(p));
       parameterDefaults_.push_back(d.value);
     }
     for (const auto& d : c.discretes()) {
       FlatDiscrete q;
-      q.name = c.prefix() + d.name;
-      q.component = c.path();
+      q.name = prefix + d.name;
+      q.component = path;
       q.unit = d.unit;
       q.description = d.description;
-      symbols_[d.symbol] = {Operation::Discrete, static_cast<int>(flat_.discretes.size())};
-      flat_.discretes.push_back(q);
+      declareSymbol(d.symbol, {Operation::Discrete, static_cast<int>(flat_.discretes.size())});
+      flat_.discretes.push_back(std::move(q));
       discreteStarts_.push_back(d.start);
     }
     count.equations = static_cast<int>(c.equations().size());
@@ -101,13 +105,18 @@ class Flattener {
     for (const auto& child : c.children()) declare(*child);
   }
 
+  void declareSymbol(std::int64_t symbol, SymbolTarget target) {
+    const auto [slot, inserted] = symbols_.insert(symbol, target);
+    if (!inserted) *slot = target;  // the last declaration wins, as with a map's operator[]
+  }
+
   std::optional<Expression> rewrite(const Expression& e) {
     if (e.operation() == Operation::Symbol) {
-      auto found = symbols_.find(e.index());
-      if (found == symbols_.end())
+      const SymbolTarget* found = symbols_.find(e.index());
+      if (!found)
         throw ModelDefinitionError(
             "an equation uses a variable that is not declared in this model (a symbol of another model instance?)");
-      return makeLeaf(found->second.kind, found->second.index);
+      return makeLeaf(found->kind, found->index);
     }
     if (e.operation() == Operation::Pre) {
       const Expression inner = (*substitution_)(e.argument(0));
@@ -125,13 +134,18 @@ class Flattener {
   }
 
   void equations(const Component& c, Substitution& substitution) {
+    const std::string path = c.path();
     for (const auto& d : c.equations()) {
       FlatEquation e;
-      e.residual = substitution(d.equation.lhs) - substitution(d.equation.rhs);
-      e.component = c.path();
-      const std::string text = flat_.text(substitution(d.equation.lhs)) + " = " + flat_.text(substitution(d.equation.rhs));
-      e.description = d.description.empty() ? text : d.description + ": " + text;
-      flat_.equations.push_back(e);
+      // rhs first: der() on either side creates derivative variables in this order, which
+      // numbers them (it is the order GCC gave `substitution(lhs) - substitution(rhs)`)
+      const Expression rhs = substitution(d.equation.rhs);
+      const Expression lhs = substitution(d.equation.lhs);
+      e.residual = lhs - rhs;
+      e.component = path;
+      std::string text = flat_.text(lhs) + " = " + flat_.text(rhs);
+      e.description = d.description.empty() ? std::move(text) : d.description + ": " + text;
+      flat_.equations.push_back(std::move(e));
     }
     for (const auto& child : c.children()) equations(*child, substitution);
   }
@@ -224,8 +238,11 @@ class Flattener {
     for (std::size_t i = 0; i < elements.size(); ++i) sets[find(static_cast<int>(i))].push_back(static_cast<int>(i));
     for (const auto& [rootElement, members] : sets) {
       (void)rootElement;
+      // the members' paths once per set (Connector::path walks up to the root each time)
+      std::vector<std::string> paths;
+      for (int m : members) paths.push_back(elements[m].first->path());
       std::string names;
-      for (int m : members) names += (names.empty() ? "" : ", ") + elements[m].first->path();
+      for (const std::string& p : paths) names += (names.empty() ? "" : ", ") + p;
       const Connector& first = *elements[members.front()].first;
       for (std::size_t i = 0; i < first.members().size(); ++i) {
         const auto& memberInfo = first.members()[i];
@@ -241,7 +258,7 @@ class Flattener {
           for (std::size_t j = 1; j < members.size(); ++j) {
             const Connector& other = *elements[members[j]].first;
             addConnectionEquation(c, member(other, i) - p0,
-                                  "connect{" + names + "}: " + other.path() + "." + memberInfo.name + " = " + first.path() + "." + memberInfo.name);
+                                  "connect{" + names + "}: " + paths[j] + "." + memberInfo.name + " = " + paths[0] + "." + memberInfo.name);
           }
         }
       }
@@ -274,7 +291,7 @@ class Flattener {
 
   const Component& root_;
   FlatSystem flat_;
-  std::unordered_map<std::int64_t, SymbolTarget> symbols_;
+  FlatHashMap<std::int64_t, SymbolTarget> symbols_;
   std::vector<Expression> parameterDefaults_;
   std::vector<std::optional<Expression>> startValues_;
   std::vector<Expression> discreteStarts_;
