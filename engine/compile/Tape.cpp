@@ -107,65 +107,87 @@ done:
   for (const Store& s : stores_) w[s.target] = w[s.source];
 }
 
+int TapeBuilder::leafSlot(const ExpressionNode& leaf) {
+  switch (leaf.operation) {
+    case Operation::Constant: {
+      std::uint64_t bits;
+      std::memcpy(&bits, &leaf.value, sizeof bits);
+      const auto [found, inserted] = constantSlot_.insert(bits, kConstantBase + static_cast<int>(constants_.size()));
+      if (inserted) constants_.push_back(leaf.value);
+      return *found;
+    }
+    case Operation::Symbol: throw std::logic_error("TapeBuilder: unflattened expression");
+    default: {  // Variable, Parameter, Time, Discrete, Mode, ...: an input
+      int slot = inputSlot_(leaf);
+      if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
+      const auto stored = storedSlot_.empty() ? storedSlot_.end() : storedSlot_.find(slot);
+      if (stored != storedSlot_.end()) slot = stored->second;  // a stored input: read the stored value
+      else inputRead_[slot] = 1;
+      return slot;
+    }
+  }
+}
+
+int TapeBuilder::instructionSlot(const ExpressionNode& node, const int* argumentSlots) {
+  switch (node.operation) {
+    case Operation::Derivative:
+    case Operation::Pre:
+    case Operation::Sample: throw std::logic_error("TapeBuilder: unflattened expression");
+    case Operation::NoEvent: return argumentSlots[0];  // identity for evaluation
+    default: break;
+  }
+  int s[3] = {argumentSlots[0], argumentSlots[1], argumentSlots[2]};
+  // a + b and a * b are one value in either order (exact in IEEE arithmetic)
+  if ((node.operation == Operation::Add || node.operation == Operation::Multiply) && s[1] < s[0]) std::swap(s[0], s[1]);
+  const auto [found, inserted] =
+      valueNumber_.insert(InstructionKey{node.operation, s[0], s[1], s[2]}, kInstructionBase + static_cast<int>(instructions_.size()));
+  if (inserted) instructions_.push_back({node.operation, s[0], s[1], s[2]});
+  return *found;
+}
+
 int TapeBuilder::slotOf(const Expression& root) {
   if (const int* known = memo_.find(root.get())) return *known;
-  // Iterative post-order walk: graphs from symbolic differentiation can be deep. The stack
-  // is the builder's, kept from one output to the next.
-  std::vector<std::pair<const ExpressionNode*, bool>>& stack = walk_;
-  stack.clear();
-  stack.push_back({root.get(), false});
-  while (!stack.empty()) {
-    auto [node, expanded] = stack.back();
-    if (!expanded) {
-      if (memo_.contains(node)) {
-        stack.pop_back();
-        continue;
-      }
-      if (!node->arguments.empty()) {
-        stack.back().second = true;
-        for (const auto& a : node->arguments)
-          if (!memo_.contains(a.get())) stack.push_back({a.get(), false});
-        continue;
-      }
-    }
-    stack.pop_back();
-    int slot;
-    switch (node->operation) {
-      case Operation::Constant: {
-        std::uint64_t bits;
-        std::memcpy(&bits, &node->value, sizeof bits);
-        const auto [found, inserted] = constantSlot_.insert(bits, kConstantBase + static_cast<int>(constants_.size()));
-        if (inserted) constants_.push_back(node->value);
-        slot = *found;
-        break;
-      }
-      case Operation::Symbol:
-      case Operation::Derivative:
-      case Operation::Pre:
-      case Operation::Sample: throw std::logic_error("TapeBuilder: unflattened expression");
-      case Operation::NoEvent: slot = *memo_.find(node->arguments[0].get()); break;  // identity for evaluation
-      default: {
-        if (node->arguments.empty()) {  // Variable, Parameter, Time, Discrete, Mode, ...: an input
-          slot = inputSlot_(*node);
-          if (slot < 0 || slot >= inputCount_) throw std::logic_error("TapeBuilder: leaf without an input slot");
-          const auto stored = storedSlot_.empty() ? storedSlot_.end() : storedSlot_.find(slot);
-          if (stored != storedSlot_.end()) slot = stored->second;  // a stored input: read the stored value
-          else inputRead_[slot] = 1;
-          break;
-        }
-        int s[3] = {0, 0, 0};
-        for (std::size_t i = 0; i < node->arguments.size(); ++i) s[i] = *memo_.find(node->arguments[i].get());
-        // a + b and a * b are one value in either order (exact in IEEE arithmetic)
-        if ((node->operation == Operation::Add || node->operation == Operation::Multiply) && s[1] < s[0]) std::swap(s[0], s[1]);
-        const auto [found, inserted] =
-            valueNumber_.insert(InstructionKey{node->operation, s[0], s[1], s[2]}, kInstructionBase + static_cast<int>(instructions_.size()));
-        if (inserted) instructions_.push_back({node->operation, s[0], s[1], s[2]});
-        slot = *found;
-      }
-    }
-    memo_.insert(node, slot);
+  const ExpressionNode* top = root.get();
+  if (top->arguments.empty()) {
+    const int slot = leafSlot(*top);
+    memo_.insert(top, slot);
+    return slot;
   }
-  return *memo_.find(root.get());
+  // Iterative post-order walk (graphs from symbolic differentiation can be deep), arguments
+  // from the last to the first: the order in which constants and instructions are numbered.
+  // A frame collects its node's argument slots as they become known, so each argument is
+  // looked up once. The frames are the builder's, kept from one output to the next.
+  std::vector<Frame>& frames = frames_;
+  frames.clear();
+  frames.push_back({top, static_cast<int>(top->arguments.size()) - 1, {0, 0, 0}});
+  int result = -1;
+  while (!frames.empty()) {
+    Frame& frame = frames.back();
+    if (frame.next >= 0) {
+      const ExpressionNode* argument = frame.node->arguments[static_cast<std::size_t>(frame.next)].get();
+      if (const int* known = memo_.find(argument)) {
+        frame.slots[frame.next--] = *known;
+      } else if (argument->arguments.empty()) {
+        const int slot = leafSlot(*argument);
+        memo_.insert(argument, slot);
+        frame.slots[frame.next--] = slot;
+      } else {
+        frames.push_back({argument, static_cast<int>(argument->arguments.size()) - 1, {0, 0, 0}});
+      }
+      continue;
+    }
+    const ExpressionNode* node = frame.node;
+    const int slot = instructionSlot(*node, frame.slots);
+    memo_.insert(node, slot);
+    frames.pop_back();
+    if (frames.empty()) {
+      result = slot;
+    } else {
+      Frame& parent = frames.back();
+      parent.slots[parent.next--] = slot;
+    }
+  }
+  return result;
 }
 
 int TapeBuilder::addOutput(const Expression& e) {

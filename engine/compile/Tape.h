@@ -109,6 +109,13 @@ class TapeBuilder {
   // Slots are numbered provisionally: inputs as they are, constants and instructions in
   // separate spaces, fixed up in build() once the number of constants is known.
   int slotOf(const Expression& e);
+  int leafSlot(const ExpressionNode& leaf);
+  int instructionSlot(const ExpressionNode& node, const int* argumentSlots);
+  struct Frame {  // slotOf's walk: a node, the argument to visit next (counting down), the slots known
+    const ExpressionNode* node;
+    int next;
+    int slots[3];
+  };
   int inputCount_;
   InputSlot inputSlot_;
   std::vector<double> constants_;
@@ -123,7 +130,7 @@ class TapeBuilder {
   std::vector<Tape::Store> stores_;  // source slots provisional until build()
   std::unordered_map<int, int> storedSlot_;  // stored input slot -> the stored value's slot
   std::vector<char> inputRead_;              // input slots some instruction or output read
-  std::vector<std::pair<const ExpressionNode*, bool>> walk_;  // slotOf's stack (node, expanded)
+  std::vector<Frame> frames_;  // slotOf's stack
 };
 
 }  // namespace acausim

@@ -1,6 +1,7 @@
 #include "acausim/engine/expr/Gradient.h"
 
 #include <algorithm>
+#include <array>
 #include <climits>
 #include <cstdint>
 #include <memory>
@@ -46,34 +47,47 @@ bool descends(Operation operation) {
 // Refilled for every sweep; its buffers are kept (see ReverseSweep::Scratch).
 struct TopologicalOrder {
   std::vector<const Expression*> nodes;
+  // per node, the positions of the arguments a sweep descends into (so that handing an
+  // adjoint down needs no lookup)
+  std::vector<std::array<int, 3>> argumentPositions;
   FlatHashMap<const ExpressionNode*, int, AddressHash> position;
-  std::vector<std::pair<const Expression*, bool>> stack;
+  struct Frame {  // the walk: a node, its next argument, how many it descends into
+    const Expression* e;
+    int next, count;
+    std::array<int, 3> positions;
+  };
+  std::vector<Frame> frames;
+
+  static Frame frameOf(const Expression* e) {
+    const int count = e->argumentCount() > 0 && descends(e->operation()) ? static_cast<int>(e->argumentCount()) : 0;
+    return {e, 0, count, {-1, -1, -1}};
+  }
 
   void fill(const Expression& root) {
     nodes.clear();
+    argumentPositions.clear();
     position.clear();
-    stack.clear();
-    stack.push_back({&root, false});
-    while (!stack.empty()) {
-      auto& [e, expanded] = stack.back();
-      if (position.contains(e->get())) {
-        stack.pop_back();
+    frames.clear();
+    frames.push_back(frameOf(&root));
+    while (!frames.empty()) {
+      Frame& frame = frames.back();
+      if (frame.next < frame.count) {
+        const Expression* argument = &frame.e->node().arguments[static_cast<std::size_t>(frame.next)];
+        if (const int* known = position.find(argument->get())) frame.positions[frame.next++] = *known;
+        else frames.push_back(frameOf(argument));
         continue;
       }
-      if (!expanded && e->argumentCount() > 0 && descends(e->operation())) {
-        expanded = true;
-        const Expression* parent = e;
-        for (std::size_t i = parent->argumentCount(); i-- > 0;)
-          if (!position.contains(parent->argument(i).get())) stack.push_back({&parent->argument(i), false});
-        continue;
+      const int at = static_cast<int>(nodes.size());
+      position.insert(frame.e->get(), at);
+      nodes.push_back(frame.e);
+      argumentPositions.push_back(frame.positions);
+      frames.pop_back();
+      if (!frames.empty()) {
+        Frame& parent = frames.back();
+        parent.positions[parent.next++] = at;
       }
-      const Expression* done = e;
-      stack.pop_back();
-      position.insert(done->get(), static_cast<int>(nodes.size()));
-      nodes.push_back(done);
     }
   }
-  int of(const Expression& e) const { return *position.find(e.get()); }
 };
 
 // Sorts contributions by leaf index and sums those of one index (distinct leaf nodes may
@@ -146,9 +160,10 @@ class ReverseSweep {
     const int count = static_cast<int>(order.nodes.size());
     std::vector<std::optional<Expression>>& adjoint = depth.scratch->adjoint;
     adjoint.assign(static_cast<std::size_t>(count), std::nullopt);
-    auto hand = [&](const Expression& argument, const Expression& contribution) {
+    const std::array<int, 3>* argumentAt = nullptr;  // the positions of the current node's arguments
+    auto hand = [&](int argument, const Expression& contribution) {
       if (contribution.isConstant(0.0)) return;
-      std::optional<Expression>& sum = adjoint[order.of(argument)];
+      std::optional<Expression>& sum = adjoint[static_cast<std::size_t>((*argumentAt)[static_cast<std::size_t>(argument)])];
       sum = sum ? *sum + contribution : contribution;
     };
     adjoint[count - 1] = constant(1.0);  // the root comes last in post-order
@@ -159,6 +174,7 @@ class ReverseSweep {
       const Expression& e = *order.nodes[k];
       const Expression w = std::move(*adjoint[k]);
       adjoint[k].reset();
+      argumentAt = &order.argumentPositions[static_cast<std::size_t>(k)];
       const ExpressionNode& n = e.node();
       const auto& a = n.arguments;
       switch (n.operation) {
@@ -173,56 +189,56 @@ class ReverseSweep {
         case Operation::NegatedMultiplyAdd:
           throw std::logic_error("gradient: a fused tape operation in an expression (only tapes hold them)");
         case Operation::Add:
-          hand(a[0], w);
-          hand(a[1], w);
+          hand(0, w);
+          hand(1, w);
           break;
         case Operation::Subtract:
-          hand(a[0], w);
-          hand(a[1], -w);
+          hand(0, w);
+          hand(1, -w);
           break;
         case Operation::Multiply:
-          hand(a[0], w * a[1]);
-          hand(a[1], a[0] * w);
+          hand(0, w * a[1]);
+          hand(1, a[0] * w);
           break;
         case Operation::Divide: {
           // d(a/b) = da/b - (a/b) db/b: the quotient e itself is reused, as in forward mode
           const Expression quotient = w / a[1];
-          hand(a[0], quotient);
-          if (!a[1].isConstant()) hand(a[1], -(quotient * e));
+          hand(0, quotient);
+          if (!a[1].isConstant()) hand(1, -(quotient * e));
           break;
         }
-        case Operation::Negate: hand(a[0], -w); break;
+        case Operation::Negate: hand(0, -w); break;
         case Operation::Power:
           if (a[1].isConstant()) {
             const double p = a[1].constantValue();
-            hand(a[0], w * (p == 2.0 ? 2.0 * a[0] : p * pow(a[0], p - 1.0)));
+            hand(0, w * (p == 2.0 ? 2.0 * a[0] : p * pow(a[0], p - 1.0)));
           } else {
             const Expression we = w * e;
-            hand(a[0], we * a[1] / a[0]);
-            hand(a[1], we * log(a[0]));
+            hand(0, we * a[1] / a[0]);
+            hand(1, we * log(a[0]));
           }
           break;
-        case Operation::Sin: hand(a[0], w * cos(a[0])); break;
-        case Operation::Cos: hand(a[0], -(w * sin(a[0]))); break;
-        case Operation::Tan: hand(a[0], w * (1.0 + e * e)); break;
-        case Operation::Asin: hand(a[0], w / sqrt(1.0 - a[0] * a[0])); break;
-        case Operation::Acos: hand(a[0], -(w / sqrt(1.0 - a[0] * a[0]))); break;
-        case Operation::Atan: hand(a[0], w / (1.0 + a[0] * a[0])); break;
+        case Operation::Sin: hand(0, w * cos(a[0])); break;
+        case Operation::Cos: hand(0, -(w * sin(a[0]))); break;
+        case Operation::Tan: hand(0, w * (1.0 + e * e)); break;
+        case Operation::Asin: hand(0, w / sqrt(1.0 - a[0] * a[0])); break;
+        case Operation::Acos: hand(0, -(w / sqrt(1.0 - a[0] * a[0]))); break;
+        case Operation::Atan: hand(0, w / (1.0 + a[0] * a[0])); break;
         case Operation::Atan2: {
           // atan2(y, x): d = (x dy - y dx) / (x^2 + y^2)
           const Expression scaled = w / (a[0] * a[0] + a[1] * a[1]);
-          hand(a[0], scaled * a[1]);
-          hand(a[1], -(scaled * a[0]));
+          hand(0, scaled * a[1]);
+          hand(1, -(scaled * a[0]));
           break;
         }
-        case Operation::Exp: hand(a[0], w * e); break;
-        case Operation::Log: hand(a[0], w / a[0]); break;
-        case Operation::Sqrt: hand(a[0], w / (2.0 * e)); break;
-        case Operation::Abs: hand(a[0], w * sign(a[0])); break;
+        case Operation::Exp: hand(0, w * e); break;
+        case Operation::Log: hand(0, w / a[0]); break;
+        case Operation::Sqrt: hand(0, w / (2.0 * e)); break;
+        case Operation::Abs: hand(0, w * sign(a[0])); break;
         case Operation::Min: select(noEvent(a[0] < a[1]), a[0], a[1], w, leaves); break;
         case Operation::Max: select(noEvent(a[0] > a[1]), a[0], a[1], w, leaves); break;
         case Operation::IfThenElse: select(a[0], a[1], a[2], w, leaves); break;
-        case Operation::NoEvent: hand(a[0], w); break;
+        case Operation::NoEvent: hand(0, w); break;
         // constants, time, event inputs, and the operations of zero derivative
         default: break;
       }
