@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string_view>
 #include <unordered_map>
 
 #include "acausim/engine/compile/EventExtraction.h"
@@ -151,6 +152,7 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
   const FlatDrawing drawing = takeDrawing(flat);
   // Output columns in declaration order: every base variable the user declared.
   std::vector<std::string> declared;
+  declared.reserve(flat.variables.size());
   for (const auto& v : flat.variables)
     if (v.derivativeOf < 0) declared.push_back(v.name);
   stats.flattenSeconds = secondsSince(clock);
@@ -208,22 +210,29 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
   }
   {
     TapeBuilder b(inputCount, slot);
-    std::unordered_map<std::string, int> variableIndex;
-    for (std::size_t v = 0; v < model->system.variables.size(); ++v) variableIndex[model->system.variables[v].name] = static_cast<int>(v);
-    std::unordered_map<std::string, const AliasVariable*> aliasIndex;
-    for (const auto& a : model->aliases) aliasIndex[a.variable.name] = &a;
-    for (const auto& name : declared) {
-      auto found = variableIndex.find(name);
-      if (found != variableIndex.end()) {
-        const int v = found->second;
+    // Keyed by views of the names in the system and the aliases, which stay put while the
+    // maps live (no copy of every name; the last of equal names wins, as assignment would).
+    FlatHashMap<std::string_view, int, std::hash<std::string_view>> variableIndex(model->system.variables.size());
+    for (std::size_t v = 0; v < model->system.variables.size(); ++v) {
+      const auto [at, inserted] = variableIndex.insert(model->system.variables[v].name, static_cast<int>(v));
+      if (!inserted) *at = static_cast<int>(v);
+    }
+    FlatHashMap<std::string_view, const AliasVariable*, std::hash<std::string_view>> aliasIndex(model->aliases.size());
+    for (const auto& a : model->aliases) {
+      const auto [at, inserted] = aliasIndex.insert(a.variable.name, &a);
+      if (!inserted) *at = &a;
+    }
+    model->outputs.reserve(declared.size() + model->system.discretes.size());
+    for (auto& name : declared) {
+      if (const int* found = variableIndex.find(name)) {
+        const int v = *found;
         b.addOutput(model->system.variable(v));
-        model->outputs.push_back({name, model->system.variables[v].unit});
+        model->outputs.push_back({std::move(name), model->system.variables[v].unit});
         continue;
       }
-      auto alias = aliasIndex.find(name);
-      if (alias != aliasIndex.end()) {
-        b.addOutput(alias->second->value);
-        model->outputs.push_back({name, alias->second->variable.unit});
+      if (const AliasVariable* const* alias = aliasIndex.find(name)) {
+        b.addOutput((*alias)->value);
+        model->outputs.push_back({std::move(name), (*alias)->variable.unit});
       }
     }
     for (int d = 0; d < static_cast<int>(model->system.discretes.size()); ++d) {
@@ -231,9 +240,12 @@ std::shared_ptr<const CompiledModel> compileModel(const Component& root, const C
       model->outputs.push_back({model->system.discretes[d].name, model->system.discretes[d].unit});
     }
     model->outputTape = b.build();
-    std::vector<std::string> columns;
-    for (const auto& c : model->outputs) columns.push_back(c.name);
-    model->drawing = drawingOverColumns(drawing, columns);
+    if (!drawing.primitives.empty()) {  // (drawingOverColumns of no primitives is none)
+      std::vector<std::string> columns;
+      columns.reserve(model->outputs.size());
+      for (const auto& c : model->outputs) columns.push_back(c.name);
+      model->drawing = drawingOverColumns(drawing, columns);
+    }
   }
   {
     TapeBuilder b(inputCount, slot);

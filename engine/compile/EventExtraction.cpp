@@ -27,7 +27,38 @@ class Extractor {
     namer_ = [](const ExpressionNode& n) { return std::string(operationName(n.operation)) + "#" + std::to_string(n.index); };
   }
 
+  // Whether a sub-graph holds anything rewrite() changes (a relation, sample() or
+  // noEvent()): most residuals hold none, and this walk, memoized over the whole system (its
+  // equations keep their nodes alive) with a byte per node, is cheaper than the rewriting
+  // walk, which gives back such a graph unchanged.
+  bool holdsEventOperation(const Expression& e) {
+    const ExpressionNode* root = e.get();
+    if (const char* known = holds_.find(root)) return *known != 0;
+    keepAlive_.push_back(e);  // the walked nodes' addresses stay theirs while the memo lives
+    stack_.clear();
+    stack_.push_back({root, false});
+    while (!stack_.empty()) {
+      auto [n, expanded] = stack_.back();
+      if (holds_.contains(n)) {
+        stack_.pop_back();
+        continue;
+      }
+      if (!expanded && !n->arguments.empty()) {
+        stack_.back().second = true;
+        for (const auto& a : n->arguments)
+          if (!holds_.contains(a.get())) stack_.push_back({a.get(), false});
+        continue;
+      }
+      stack_.pop_back();
+      bool holds = n->operation == Operation::NoEvent || n->operation == Operation::Sample || isRelation(n->operation);
+      for (std::size_t i = 0; i < n->arguments.size() && !holds; ++i) holds = *holds_.find(n->arguments[i].get()) != 0;
+      holds_.insert(n, holds ? 1 : 0);
+    }
+    return *holds_.find(root) != 0;
+  }
+
   Expression rewrite(const Expression& e, bool insideNoEvent) {
+    if (!holdsEventOperation(e)) return e;
     auto& memo = memo_[insideNoEvent ? 1 : 0];
     if (const auto* found = memo.find(e.get())) return found->second;
     Expression result = e;
@@ -73,6 +104,11 @@ class Extractor {
   std::map<std::string, int> relationIndex_, sampleIndex_;
   // per insideNoEvent (0, 1): node -> (node kept alive, rewritten node)
   FlatHashMap<const ExpressionNode*, std::pair<Expression, Expression>, AddressHash> memo_[2];
+  // holdsEventOperation's memo, the roots of its walks (so that no address in it is freed
+  // and reused by another node) and its stack
+  FlatHashMap<const ExpressionNode*, char, AddressHash> holds_;
+  std::vector<Expression> keepAlive_;
+  std::vector<std::pair<const ExpressionNode*, bool>> stack_;
 };
 
 }  // namespace

@@ -90,21 +90,35 @@ Expression partialDerivative(const Expression& e, Operation kind, std::int64_t i
   return d(e);
 }
 
+namespace {
+// d/dt of a leaf: der(v) for variables, 1 for time, 0 for what is constant between events.
+Expression timeDerivativeOfLeaf(const ExpressionNode& leaf, const std::function<Expression(std::int64_t)>& derivativeOfVariable) {
+  switch (leaf.operation) {
+    case Operation::Variable: return derivativeOfVariable(leaf.index);
+    case Operation::Time: return constant(1.0);
+    case Operation::Parameter:
+    case Operation::Discrete:
+    case Operation::PreVariable:
+    case Operation::PreDiscrete:
+    case Operation::Mode:
+    case Operation::SampleFlag:
+    case Operation::Initial: return constant(0.0);
+    default: throw std::logic_error("timeDerivative: unexpected leaf (symbols must be flattened first)");
+  }
+}
+}  // namespace
+
+TimeDerivative::TimeDerivative(std::function<Expression(std::int64_t)> derivativeOfVariable)
+    : derivativeOfVariable_(std::move(derivativeOfVariable)),
+      differentiator_([this](const ExpressionNode& leaf) { return timeDerivativeOfLeaf(leaf, derivativeOfVariable_); }) {}
+
+Expression TimeDerivative::operator()(const Expression& e) {
+  differentiator_.clear();
+  return differentiator_(e);
+}
+
 Expression timeDerivative(const Expression& e, const std::function<Expression(std::int64_t)>& derivativeOfVariable) {
-  Differentiator d([&](const ExpressionNode& leaf) -> Expression {
-    switch (leaf.operation) {
-      case Operation::Variable: return derivativeOfVariable(leaf.index);
-      case Operation::Time: return constant(1.0);
-      case Operation::Parameter:
-      case Operation::Discrete:
-      case Operation::PreVariable:
-      case Operation::PreDiscrete:
-      case Operation::Mode:
-      case Operation::SampleFlag:
-      case Operation::Initial: return constant(0.0);
-      default: throw std::logic_error("timeDerivative: unexpected leaf (symbols must be flattened first)");
-    }
-  });
+  Differentiator d([&](const ExpressionNode& leaf) { return timeDerivativeOfLeaf(leaf, derivativeOfVariable); });
   return d(e);
 }
 

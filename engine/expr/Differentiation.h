@@ -19,6 +19,9 @@ class Differentiator {
  public:
   explicit Differentiator(LeafDerivative seed) : seed_(std::move(seed)) {}
   Expression operator()(const Expression& e);
+  /// Forgets every differentiated node (as a new Differentiator with the same seed, keeping
+  /// the memory): for differentiating many expressions each on its own.
+  void clear() { memo_.clear(); }
 
  private:
   LeafDerivative seed_;
@@ -33,5 +36,20 @@ Expression partialDerivative(const Expression& e, Operation kind, std::int64_t i
 /// d/dt of a flat expression; `derivativeOfVariable(i)` returns the expression standing for
 /// der(variable i) (the caller creates derivative variables on demand).
 Expression timeDerivative(const Expression& e, const std::function<Expression(std::int64_t variable)>& derivativeOfVariable);
+
+/// timeDerivative for many expressions in a row (the equations index reduction
+/// differentiates), with the same results: each is differentiated on its own, by one
+/// Differentiator whose memo's memory is kept from one expression to the next.
+class TimeDerivative {
+ public:
+  explicit TimeDerivative(std::function<Expression(std::int64_t variable)> derivativeOfVariable);
+  TimeDerivative(const TimeDerivative&) = delete;  // its differentiator refers to this object
+  TimeDerivative& operator=(const TimeDerivative&) = delete;
+  Expression operator()(const Expression& e);
+
+ private:
+  std::function<Expression(std::int64_t variable)> derivativeOfVariable_;
+  Differentiator differentiator_;
+};
 
 }  // namespace acausim

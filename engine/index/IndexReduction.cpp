@@ -108,6 +108,7 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
     flatOf[v] = system.derivativeOf(flatOf[anti]);
   }
   // Differentiate the equations symbolically, predecessors first.
+  TimeDerivative differentiate([&](std::int64_t v) { return system.variable(system.derivativeOf(static_cast<int>(v))); });
   std::vector<int> flatEquation(s.equationCount(), -1);
   for (int e = 0; e < originalEquations; ++e) flatEquation[e] = e;
   for (int e = originalEquations; e < s.equationCount(); ++e) {
@@ -116,8 +117,7 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
     d.component = system.equations[from].component;
     d.description = "d/dt of (" + system.equations[from].description + ")";
     d.differentiatedFrom = from;
-    d.residual = timeDerivative(system.equations[from].residual,
-                                [&](std::int64_t v) { return system.variable(system.derivativeOf(static_cast<int>(v))); });
+    d.residual = differentiate(system.equations[from].residual);
     system.equations.push_back(d);
     flatEquation[e] = static_cast<int>(system.equations.size()) - 1;
     out.differentiatedEquations.push_back(flatEquation[e]);

@@ -1,7 +1,9 @@
 #include "acausim/engine/model/Drawing.h"
 
+#include <string_view>
 #include <unordered_map>
 
+#include "acausim/engine/expr/FlatHashMap.h"
 #include "acausim/engine/expr/Transform.h"
 #include "acausim/engine/model/FlatSystem.h"
 #include "acausim/engine/model/ModelError.h"
@@ -66,17 +68,18 @@ FlatDrawing takeDrawing(FlatSystem& flat) {
 
 std::vector<DrawingPrimitive> drawingOverColumns(const FlatDrawing& drawing, const std::vector<std::string>& columns) {
   if (drawing.primitives.empty()) return {};
-  std::unordered_map<std::string, int> column;
-  for (std::size_t k = 0; k < columns.size(); ++k) column.emplace(columns[k], static_cast<int>(k));
+  // views of the column names (`columns` outlives the map); the first of equal names wins,
+  // as emplace would
+  FlatHashMap<std::string_view, int, std::hash<std::string_view>> column(columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) column.insert(columns[k], static_cast<int>(k));
   std::vector<DrawingPrimitive> out;
   out.reserve(drawing.primitives.size());
   const DrawingPrimitive* current = nullptr;  // the primitive being rewritten, for messages
   auto where = [&] { return current->component.empty() ? std::string("(model)") : current->component; };
   auto toColumn = [&](const std::string& name) {
-    const auto found = column.find(name);
-    if (found == column.end())
-      throw ModelDefinitionError("the drawing of '" + where() + "' uses '" + name + "', which is not a result column");
-    return makeLeaf(Operation::Variable, found->second);
+    const int* found = column.find(name);
+    if (!found) throw ModelDefinitionError("the drawing of '" + where() + "' uses '" + name + "', which is not a result column");
+    return makeLeaf(Operation::Variable, *found);
   };
   // Each expression rewritten on its own, as substitute() would, by one Substitution
   // cleared in between.
