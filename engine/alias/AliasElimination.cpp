@@ -39,29 +39,46 @@ class VariableOccurrence {
  public:
   bool operator()(const Expression& root) {
     if (const char* known = memo_.find(root.get())) return *known;
-    std::vector<std::pair<const Expression*, bool>> stack{{&root, false}};
-    while (!stack.empty()) {
-      auto [e, expanded] = stack.back();
-      if (memo_.contains(e->get())) {
-        stack.pop_back();
+    // post-order walk by frames (node, next argument, whether one below holds a variable):
+    // each argument is looked up once, and the walk stops below a node at its first
+    // argument with a variable
+    frames_.clear();
+    frames_.push_back({root.get(), 0, false});
+    bool result = false;
+    while (!frames_.empty()) {
+      Frame& frame = frames_.back();
+      if (!frame.contains && frame.next < frame.node->arguments.size()) {
+        const ExpressionNode* argument = frame.node->arguments[frame.next].get();
+        if (const char* known = memo_.find(argument)) {
+          frame.contains = *known != 0;
+          ++frame.next;
+        } else {
+          frames_.push_back({argument, 0, false});
+        }
         continue;
       }
-      if (!expanded && e->argumentCount() > 0) {
-        stack.back().second = true;
-        for (std::size_t i = 0; i < e->argumentCount(); ++i)
-          if (!memo_.contains(e->argument(i).get())) stack.push_back({&e->argument(i), false});
-        continue;
+      const bool contains = frame.contains || frame.node->operation == Operation::Variable;
+      memo_.insert(frame.node, contains ? 1 : 0);
+      frames_.pop_back();
+      if (frames_.empty()) {
+        result = contains;
+      } else {
+        Frame& parent = frames_.back();
+        parent.contains = contains;
+        ++parent.next;
       }
-      stack.pop_back();
-      bool contains = e->operation() == Operation::Variable;
-      for (std::size_t i = 0; i < e->argumentCount() && !contains; ++i) contains = *memo_.find(e->argument(i).get()) != 0;
-      memo_.insert(e->get(), contains ? 1 : 0);
     }
-    return *memo_.find(root.get());
+    return result;
   }
 
  private:
-  FlatHashMap<const ExpressionNode*, char, AddressHash> memo_;  // the residual keeps its nodes alive
+  struct Frame {
+    const ExpressionNode* node;
+    std::size_t next;
+    bool contains;
+  };
+  FlatHashMap<const ExpressionNode*, char, AddressHash> memo_;  // the residuals keep their nodes alive
+  std::vector<Frame> frames_;
 };
 
 bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOccurrence& hasVariable, int budget = 64) {

@@ -35,26 +35,37 @@ class Extractor {
     const ExpressionNode* root = e.get();
     if (const char* known = holds_.find(root)) return *known != 0;
     keepAlive_.push_back(e);  // the walked nodes' addresses stay theirs while the memo lives
-    stack_.clear();
-    stack_.push_back({root, false});
-    while (!stack_.empty()) {
-      auto [n, expanded] = stack_.back();
-      if (holds_.contains(n)) {
-        stack_.pop_back();
+    // post-order walk by frames (node, next argument, whether one below holds): each
+    // argument is looked up once
+    frames_.clear();
+    frames_.push_back({root, 0, false});
+    bool result = false;
+    while (!frames_.empty()) {
+      Frame& frame = frames_.back();
+      const std::size_t count = frame.node->arguments.size();
+      if (!frame.holds && frame.next < count) {
+        const ExpressionNode* argument = frame.node->arguments[frame.next].get();
+        if (const char* known = holds_.find(argument)) {
+          frame.holds = *known != 0;
+          ++frame.next;
+        } else {
+          frames_.push_back({argument, 0, false});
+        }
         continue;
       }
-      if (!expanded && !n->arguments.empty()) {
-        stack_.back().second = true;
-        for (const auto& a : n->arguments)
-          if (!holds_.contains(a.get())) stack_.push_back({a.get(), false});
-        continue;
+      const Operation op = frame.node->operation;
+      const bool holds = frame.holds || op == Operation::NoEvent || op == Operation::Sample || isRelation(op);
+      holds_.insert(frame.node, holds ? 1 : 0);
+      frames_.pop_back();
+      if (frames_.empty()) {
+        result = holds;
+      } else {
+        Frame& parent = frames_.back();
+        parent.holds = holds;
+        ++parent.next;
       }
-      stack_.pop_back();
-      bool holds = n->operation == Operation::NoEvent || n->operation == Operation::Sample || isRelation(n->operation);
-      for (std::size_t i = 0; i < n->arguments.size() && !holds; ++i) holds = *holds_.find(n->arguments[i].get()) != 0;
-      holds_.insert(n, holds ? 1 : 0);
     }
-    return *holds_.find(root) != 0;
+    return result;
   }
 
   Expression rewrite(const Expression& e, bool insideNoEvent) {
@@ -108,7 +119,12 @@ class Extractor {
   // and reused by another node) and its stack
   FlatHashMap<const ExpressionNode*, char, AddressHash> holds_;
   std::vector<Expression> keepAlive_;
-  std::vector<std::pair<const ExpressionNode*, bool>> stack_;
+  struct Frame {
+    const ExpressionNode* node;
+    std::size_t next;
+    bool holds;
+  };
+  std::vector<Frame> frames_;
 };
 
 }  // namespace

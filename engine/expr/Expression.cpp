@@ -78,10 +78,15 @@ const NodePointer& zeroNode() {
   return zero;
 }
 
-NodePointer newNode(Operation operation, double value, std::int64_t index, ExpressionArguments arguments) {
+// The node is built in place (C++20 parenthesized aggregate initialization): the arguments
+// are moved once, into the node, instead of through a temporary node.
+NodePointer newNode(Operation operation, double value, std::int64_t index, ExpressionArguments&& arguments) {
   std::size_t depth = 0;
   for (const auto& a : arguments) depth = std::max(depth, a.node().depth + 1);
-  return std::make_shared<const ExpressionNode>(ExpressionNode{operation, value, index, std::move(arguments), depth});
+  return std::make_shared<const ExpressionNode>(operation, value, index, std::move(arguments), depth);
+}
+NodePointer newLeaf(Operation operation, double value, std::int64_t index) {
+  return std::make_shared<const ExpressionNode>(operation, value, index);
 }
 
 // Algebraic identities applied at construction. They keep symbolic derivatives small
@@ -158,8 +163,8 @@ namespace {
 // The constants the factory and the differentiators make most often, one shared node each
 // (compared by their bits, so -0.0 stays a node of its own).
 NodePointer constantNode(double value) {
-  static const NodePointer one = newNode(Operation::Constant, 1.0, -1, {}), minusOne = newNode(Operation::Constant, -1.0, -1, {}),
-                           two = newNode(Operation::Constant, 2.0, -1, {}), half = newNode(Operation::Constant, 0.5, -1, {});
+  static const NodePointer one = newLeaf(Operation::Constant, 1.0, -1), minusOne = newLeaf(Operation::Constant, -1.0, -1),
+                           two = newLeaf(Operation::Constant, 2.0, -1), half = newLeaf(Operation::Constant, 0.5, -1);
   std::uint64_t bits;
   std::memcpy(&bits, &value, sizeof bits);
   if (bits == 0) return zeroNode();
@@ -167,7 +172,7 @@ NodePointer constantNode(double value) {
   if (value == -1.0) return minusOne;
   if (value == 2.0) return two;
   if (value == 0.5) return half;
-  return newNode(Operation::Constant, value, -1, {});
+  return newLeaf(Operation::Constant, value, -1);
 }
 }  // namespace
 
@@ -181,7 +186,7 @@ Expression time() { return makeLeaf(Operation::Time, -1); }
 Expression makeLeaf(Operation operation, std::int64_t index) {
   if (operationArity(operation) != 0 || operation == Operation::Constant)
     throw std::logic_error(std::string("makeLeaf: not a named leaf: ") + operationName(operation));
-  return Expression(newNode(operation, 0.0, index, {}));
+  return Expression(newLeaf(operation, 0.0, index));
 }
 
 void ExpressionArguments::tooMany() { throw std::logic_error("ExpressionArguments: more than three arguments"); }
