@@ -212,13 +212,14 @@ AliasResult eliminateAliases(FlatSystem input) {
   out.discretes = std::move(input.discretes);
   out.components = std::move(input.components);
   std::vector<int> newIndex(n, -1);
+  out.variables.reserve(static_cast<std::size_t>(n));  // the kept variables and their derivatives, at most n
   for (int v = 0; v < n; ++v) {
     if (input.variables[v].derivativeOf >= 0 || link[v].representative != v) continue;
     FlatVariable copy = std::move(attributes[v]);  // map() below reads the attributes of derivatives only
     copy.derivative = -1;
     copy.derivativeOf = -1;
     newIndex[v] = static_cast<int>(out.variables.size());
-    out.variables.push_back(copy);
+    out.variables.push_back(std::move(copy));
   }
   std::vector<std::optional<Expression>> mapped(n);
   std::function<Expression(int)> map = [&](int v) -> Expression {
@@ -261,6 +262,7 @@ AliasResult eliminateAliases(FlatSystem input) {
     if (leaf.operation() == Operation::PreVariable) return toPre(map(static_cast<int>(leaf.index())));
     return std::nullopt;
   });
+  out.equations.reserve(input.equations.size() - static_cast<std::size_t>(removed));
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
     if (removedEquation[k]) continue;
     FlatEquation e = std::move(input.equations[k]);

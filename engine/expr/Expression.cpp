@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -306,6 +307,17 @@ void print(std::string& out, const Expression& e, const LeafNamer& namer, int bu
     case Operation::Constant: {
       // as an ostream with precision 12 writes it, without building a stream per constant
       char text[32];
+      if (n.value == std::trunc(n.value) && std::fabs(n.value) < 1e12) {
+        // an integer below 10^12 is printed by "%.12g" as its digits (no exponent, no
+        // point; "-0" for -0.0), which to_chars writes for a fraction of snprintf's cost
+        if (n.value == 0.0) {
+          out += std::signbit(n.value) ? "-0" : "0";
+        } else {
+          const auto end = std::to_chars(text, text + sizeof text, static_cast<long long>(n.value)).ptr;
+          out.append(text, end);
+        }
+        return;
+      }
       std::snprintf(text, sizeof text, "%.12g", n.value);
       out += text;
       return;

@@ -55,7 +55,8 @@ std::array<std::vector<double>, kPoints> parameterPoints(const FlatSystem& syste
       if (state[p] == 1) return NAN;  // a cycle: the model's own check reports it later
       state[p] = 1;
       const FlatParameter& q = system.parameters[p];
-      double v = evaluate(q.value, [&](const ExpressionNode& leaf) -> double {
+      // (a constant is its value, as evaluate() would give it, without a walk)
+      double v = q.value.isConstant() ? q.value.constantValue() : evaluate(q.value, [&](const ExpressionNode& leaf) -> double {
         return leaf.operation == Operation::Parameter ? valueOf(static_cast<int>(leaf.index)) : NAN;
       });
       // Only parameters given as constants are moved; derived ones follow them.
