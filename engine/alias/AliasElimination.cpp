@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <unordered_map>
 
 #include "acausim/engine/expr/Differentiation.h"
 #include "acausim/engine/expr/FlatHashMap.h"
@@ -131,7 +132,18 @@ AliasResult eliminateAliases(FlatSystem input) {
   const int n = static_cast<int>(input.variables.size());
   std::vector<AliasLink> link(n);
   for (int i = 0; i < n; ++i) link[i].representative = i;
-  std::vector<FlatVariable> attributes = input.variables;
+  // The variables' attributes as the merging below changes them (moved out of the input:
+  // a copy of every variable cost more than the rest of this loop). The removed variables
+  // are reported with their attributes as declared, so a variable's declared attributes are
+  // kept aside before the merging first changes them.
+  std::vector<int> derivativeOf(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) derivativeOf[v] = input.variables[v].derivativeOf;
+  std::vector<FlatVariable> attributes = std::move(input.variables);
+  std::unordered_map<int, FlatVariable> declared;
+  auto changing = [&](int v) -> FlatVariable& {
+    if (!declared.count(v)) declared.emplace(v, attributes[v]);
+    return attributes[v];
+  };
   // resolve: variable = sign * root + offset (root = -1 for constant)
   std::function<AliasLink(int)> resolve = [&](int v) -> AliasLink {
     if (link[v].representative == v) return {v, 1.0, constant(0.0)};
@@ -156,7 +168,7 @@ AliasResult eliminateAliases(FlatSystem input) {
     if (terms.empty() || terms.size() > 2) continue;
     bool eligible = true;
     for (const auto& [v, c] : terms)
-      eligible = eligible && input.variables[v].derivativeOf < 0 && std::fabs(c) == 1.0;
+      eligible = eligible && derivativeOf[v] < 0 && std::fabs(c) == 1.0;
     if (!eligible) continue;
     // Express the equation over representatives: sum factor_r * root_r + rest = 0.
     std::map<int, double> factor;
@@ -186,17 +198,19 @@ AliasResult eliminateAliases(FlatSystem input) {
       // factorA*A + factorB*B + rest = 0
       const double sign = keepA ? -factorA / factorB : -factorB / factorA;
       const Expression offset = keepA ? -(1.0 / factorB) * rest : -(1.0 / factorA) * rest;
-      FlatVariable& ve = attributes[eliminated];
-      FlatVariable& vk = attributes[kept];
+      const FlatVariable& ve = attributes[eliminated];
+      const FlatVariable& vk = attributes[kept];
       if (ve.fixed && !vk.fixed) {  // carry the initial condition over: kept = (start - offset)/sign
-        vk.fixed = true;
-        vk.start = (ve.start - offset) * (1.0 / sign);
-        vk.hasStart = true;
+        FlatVariable& changed = changing(kept);
+        changed.fixed = true;
+        changed.start = (ve.start - offset) * (1.0 / sign);
+        changed.hasStart = true;
       } else if (!vk.hasStart && ve.hasStart) {
-        vk.start = (ve.start - offset) * (1.0 / sign);
-        vk.hasStart = true;
+        FlatVariable& changed = changing(kept);
+        changed.start = (ve.start - offset) * (1.0 / sign);
+        changed.hasStart = true;
       }
-      vk.stateSelect = std::max(vk.stateSelect, ve.stateSelect);
+      if (ve.stateSelect > vk.stateSelect) changing(kept).stateSelect = ve.stateSelect;
       link[eliminated] = {kept, sign, offset};
     } else {
       continue;  // 0 = constant (redundant or inconsistent): left for the solver to report
@@ -214,7 +228,7 @@ AliasResult eliminateAliases(FlatSystem input) {
   std::vector<int> newIndex(n, -1);
   out.variables.reserve(static_cast<std::size_t>(n));  // the kept variables and their derivatives, at most n
   for (int v = 0; v < n; ++v) {
-    if (input.variables[v].derivativeOf >= 0 || link[v].representative != v) continue;
+    if (derivativeOf[v] >= 0 || link[v].representative != v) continue;
     FlatVariable copy = std::move(attributes[v]);  // map() below reads the attributes of derivatives only
     copy.derivative = -1;
     copy.derivativeOf = -1;
@@ -225,9 +239,9 @@ AliasResult eliminateAliases(FlatSystem input) {
   std::function<Expression(int)> map = [&](int v) -> Expression {
     if (mapped[v]) return *mapped[v];
     Expression e;
-    const FlatVariable& old = input.variables[v];
-    if (old.derivativeOf >= 0) {
-      const Expression base = map(old.derivativeOf);
+    const int oldDerivativeOf = derivativeOf[v];
+    if (oldDerivativeOf >= 0) {
+      const Expression base = map(oldDerivativeOf);
       if (base.operation() == Operation::Variable) {
         const int k = static_cast<int>(base.index());
         const bool fresh = out.variables[k].derivative < 0;
@@ -269,6 +283,8 @@ AliasResult eliminateAliases(FlatSystem input) {
     e.residual = substitution(e.residual);
     out.equations.push_back(std::move(e));
   }
+  // A variable's name (a kept base variable's attributes have moved to `out`).
+  auto nameOf = [&](int v) -> const std::string& { return newIndex[v] >= 0 ? out.variables[newIndex[v]].name : attributes[v].name; };
   // When-clauses: expressions follow the substitution; reinit(v, value) of an eliminated
   // v = s*w + o becomes reinit(w, (value - o)/s).
   for (FlatWhen& w : input.whens) {
@@ -281,7 +297,7 @@ AliasResult eliminateAliases(FlatSystem input) {
         const Expression target = map(a.target);
         LinearForm form;
         if (!linearForm(target, 1.0, form) || form.coefficients.size() != 1 || std::fabs(form.coefficients.begin()->second) != 1.0)
-          throw ModelDefinitionError("reinit(" + input.variables[a.target].name + ", ...) in '" + (copy.component.empty() ? "(model)" : copy.component) +
+          throw ModelDefinitionError("reinit(" + nameOf(a.target) + ", ...) in '" + (copy.component.empty() ? "(model)" : copy.component) +
                                      "': the variable is fixed by the equations (it is " + out.text(target) + "), it cannot be re-initialized");
         const double s = form.coefficients.begin()->second;
         a.target = form.coefficients.begin()->first;
@@ -292,9 +308,10 @@ AliasResult eliminateAliases(FlatSystem input) {
   }
   // Start values are parameter expressions: unaffected. Report removed base variables.
   for (int v = 0; v < n; ++v) {
-    if (input.variables[v].derivativeOf >= 0 || newIndex[v] >= 0) continue;
+    if (derivativeOf[v] >= 0 || newIndex[v] >= 0) continue;
     const Expression value = map(v);
-    result.aliases.push_back({std::move(input.variables[v]), value});
+    const auto original = declared.find(v);
+    result.aliases.push_back({original != declared.end() ? std::move(original->second) : std::move(attributes[v]), value});
   }
   result.removedEquations = removed;
   return result;

@@ -93,14 +93,34 @@ struct TopologicalOrder {
 // Sorts contributions by leaf index and sums those of one index (distinct leaf nodes may
 // stand for the same variable); drops sums that are the constant 0.
 Partials collect(Partials contributions) {
-  std::stable_sort(contributions.begin(), contributions.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
-  Partials result;
-  for (auto& [index, partial] : contributions) {
-    if (!result.empty() && result.back().first == index) result.back().second = result.back().second + partial;
-    else result.emplace_back(index, std::move(partial));
+  // A residual has few leaves: a stable insertion sort, in place, for those (stable_sort
+  // allocates a buffer at each call); the same order as stable_sort either way.
+  auto byIndex = [](const auto& l, const auto& r) { return l.first < r.first; };
+  if (contributions.size() <= 32) {
+    for (std::size_t k = 1; k < contributions.size(); ++k) {
+      if (!byIndex(contributions[k], contributions[k - 1])) continue;
+      auto moving = std::move(contributions[k]);
+      std::size_t at = k;
+      for (; at > 0 && byIndex(moving, contributions[at - 1]); --at) contributions[at] = std::move(contributions[at - 1]);
+      contributions[at] = std::move(moving);
+    }
+  } else {
+    std::stable_sort(contributions.begin(), contributions.end(), byIndex);
   }
-  result.erase(std::remove_if(result.begin(), result.end(), [](const auto& entry) { return entry.second.isConstant(0.0); }), result.end());
-  return result;
+  // Sums of one index, in the order sorted, into the front of the same vector.
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < contributions.size(); ++k) {
+    if (kept > 0 && contributions[kept - 1].first == contributions[k].first) {
+      contributions[kept - 1].second = contributions[kept - 1].second + contributions[k].second;
+    } else {
+      if (kept != k) contributions[kept] = std::move(contributions[k]);
+      ++kept;
+    }
+  }
+  contributions.erase(contributions.begin() + static_cast<std::ptrdiff_t>(kept), contributions.end());
+  contributions.erase(std::remove_if(contributions.begin(), contributions.end(), [](const auto& entry) { return entry.second.isConstant(0.0); }),
+                      contributions.end());
+  return contributions;
 }
 
 class ReverseSweep {
