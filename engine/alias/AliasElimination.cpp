@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <map>
 #include <optional>
 #include <unordered_map>
 
@@ -158,11 +157,12 @@ AliasResult eliminateAliases(FlatSystem input) {
   // One memo of variable occurrence for all residuals: `input` keeps their nodes alive, and
   // a node shared by several residuals is walked once.
   VariableOccurrence hasVariable;
-  LinearForm form;
+  LinearForm form, factor;  // factor: sorted by representative, as a map would be
+  std::vector<std::pair<int, double>> terms, roots;  // kept from one equation to the next
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
     form.clear();
     if (!linearForm(input.equations[k].residual, 1.0, form, hasVariable)) continue;
-    std::vector<std::pair<int, double>> terms;
+    terms.clear();
     for (const auto& [v, c] : form.coefficients)
       if (c != 0.0) terms.push_back({v, c});
     if (terms.empty() || terms.size() > 2) continue;
@@ -171,15 +171,15 @@ AliasResult eliminateAliases(FlatSystem input) {
       eligible = eligible && derivativeOf[v] < 0 && std::fabs(c) == 1.0;
     if (!eligible) continue;
     // Express the equation over representatives: sum factor_r * root_r + rest = 0.
-    std::map<int, double> factor;
+    factor.coefficients.clear();
     Expression rest = form.offset;
     for (const auto& [v, c] : terms) {
       const AliasLink r = resolve(v);
       rest = rest + c * r.offset;
-      if (r.representative >= 0) factor[r.representative] += c * r.sign;
+      if (r.representative >= 0) factor.coefficient(r.representative) += c * r.sign;
     }
-    std::vector<std::pair<int, double>> roots;
-    for (const auto& [root, f] : factor)
+    roots.clear();
+    for (const auto& [root, f] : factor.coefficients)
       if (f != 0.0) roots.push_back({root, f});
     if (roots.size() == 1) {
       // f*root + rest = 0  ->  root = -rest/f  (a constant alias)
@@ -307,6 +307,7 @@ AliasResult eliminateAliases(FlatSystem input) {
     out.whens.push_back(std::move(copy));
   }
   // Start values are parameter expressions: unaffected. Report removed base variables.
+  result.aliases.reserve(static_cast<std::size_t>(n) - std::min(static_cast<std::size_t>(n), out.variables.size()));
   for (int v = 0; v < n; ++v) {
     if (derivativeOf[v] >= 0 || newIndex[v] >= 0) continue;
     const Expression value = map(v);

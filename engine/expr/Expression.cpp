@@ -79,15 +79,26 @@ const NodePointer& zeroNode() {
   return zero;
 }
 
-// The node is built in place (C++20 parenthesized aggregate initialization): the arguments
-// are moved once, into the node, instead of through a temporary node.
+// A node built in place by make_shared: the arguments are moved once, into the node (an
+// aggregate would be built as a temporary and moved again; parenthesized aggregate
+// initialization would avoid that, but the fuzzers' clang does not have it).
+struct NodeInPlace : ExpressionNode {
+  NodeInPlace(Operation op, double v, std::int64_t i, ExpressionArguments&& a, std::size_t d) {
+    operation = op;
+    value = v;
+    index = i;
+    arguments = std::move(a);
+    depth = d;
+  }
+};
+
 NodePointer newNode(Operation operation, double value, std::int64_t index, ExpressionArguments&& arguments) {
   std::size_t depth = 0;
   for (const auto& a : arguments) depth = std::max(depth, a.node().depth + 1);
-  return std::make_shared<const ExpressionNode>(operation, value, index, std::move(arguments), depth);
+  return std::make_shared<const NodeInPlace>(operation, value, index, std::move(arguments), depth);
 }
 NodePointer newLeaf(Operation operation, double value, std::int64_t index) {
-  return std::make_shared<const ExpressionNode>(operation, value, index);
+  return std::make_shared<const NodeInPlace>(operation, value, index, ExpressionArguments{}, 0);
 }
 
 // Algebraic identities applied at construction. They keep symbolic derivatives small

@@ -11,7 +11,7 @@ int FlatSystem::derivativeOf(int v) {
   d.nominal = variables[v].nominal;
   d.stateSelect = variables[v].stateSelect;
   d.derivativeOf = v;
-  variables.push_back(d);
+  variables.push_back(std::move(d));
   const int index = static_cast<int>(variables.size()) - 1;
   variables[v].derivative = index;
   return index;
