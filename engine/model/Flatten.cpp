@@ -24,6 +24,7 @@ class Flattener {
   explicit Flattener(const Component& root) : root_(root) {}
 
   FlatSystem run() {
+    reserve();
     declare(root_);
     Substitution substitution([this](const Expression& e) { return rewrite(e); });
     substitution_ = &substitution;
@@ -53,6 +54,32 @@ class Flattener {
   }
 
  private:
+  // The tables' sizes counted first: growing them by doublings moved every variable (four
+  // strings each) twice on average.
+  void reserve() {
+    std::size_t variables = 0, parameters = 0, discretes = 0, equations = 0, components = 0;
+    std::vector<const Component*> pending{&root_};
+    while (!pending.empty()) {
+      const Component* c = pending.back();
+      pending.pop_back();
+      variables += c->variables().size();
+      parameters += c->parameters().size();
+      discretes += c->discretes().size();
+      equations += c->equations().size();
+      ++components;
+      for (const auto& child : c->children()) pending.push_back(child.get());
+    }
+    flat_.variables.reserve(variables);
+    flat_.parameters.reserve(parameters);
+    flat_.discretes.reserve(discretes);
+    flat_.equations.reserve(equations);
+    flat_.components.reserve(components);
+    startValues_.reserve(variables);
+    parameterDefaults_.reserve(parameters);
+    discreteStarts_.reserve(discretes);
+    symbols_.reserve(variables + parameters + discretes);
+  }
+
   void declare(const Component& c) {
     // The path is made once per component (Component::path walks up to the root each time).
     const std::string path = c.path();
@@ -101,7 +128,7 @@ class Flattener {
       discreteStarts_.push_back(d.start);
     }
     count.equations = static_cast<int>(c.equations().size());
-    flat_.components.push_back(count);
+    flat_.components.push_back(std::move(count));
     for (const auto& child : c.children()) declare(*child);
   }
 
