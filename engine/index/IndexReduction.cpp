@@ -1,6 +1,7 @@
 #include "acausim/engine/index/IndexReduction.h"
 
 #include <algorithm>
+#include <iterator>
 #include <sstream>
 
 #include "acausim/engine/expr/Differentiation.h"
@@ -10,7 +11,11 @@
 
 namespace acausim {
 
-structure::StructuralSystem structureOf(const FlatSystem& system) {
+namespace {
+
+// structureOf, with the incidence rows of the first equations given (they are known when the
+// equations have not changed since they were computed).
+structure::StructuralSystem structureWithRows(const FlatSystem& system, std::vector<std::vector<int>> firstRows) {
   structure::StructuralSystem s;
   const std::size_t n = system.variables.size();
   s.variableDerivative.assign(n, -1);
@@ -23,10 +28,13 @@ structure::StructuralSystem structureOf(const FlatSystem& system) {
   s.equationAntiderivative.assign(system.equations.size(), -1);
   LeafCollector collector;
   std::vector<std::int64_t> leaves;
+  s.incidence = std::move(firstRows);
   s.incidence.reserve(system.equations.size());
   for (std::size_t e = 0; e < system.equations.size(); ++e) {
-    collector.collect(system.equations[e].residual, Operation::Variable, leaves);
-    s.incidence.emplace_back(leaves.begin(), leaves.end());
+    if (e >= s.incidence.size()) {
+      collector.collect(system.equations[e].residual, Operation::Variable, leaves);
+      s.incidence.emplace_back(leaves.begin(), leaves.end());
+    }
     const int from = system.equations[e].differentiatedFrom;
     if (from >= 0) {
       s.equationAntiderivative[e] = from;
@@ -47,6 +55,10 @@ structure::StructuralSystem structureOf(const FlatSystem& system) {
   }
   return s;
 }
+
+}  // namespace
+
+structure::StructuralSystem structureOf(const FlatSystem& system) { return structureWithRows(system, {}); }
 
 namespace {
 
@@ -126,7 +138,11 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
   // and a fresh matching of it on the highest derivatives.
   // Only the highest-order equations (those not differentiated further) are matched, to the
   // highest derivatives; the lower-order ones are their integrals and constrain the states.
-  out.structure = structureOf(system);
+  // The original equations are unchanged, and so are their rows in `s` (Pantelides only
+  // appends rows): they are taken over instead of collected again.
+  std::vector<std::vector<int>> originalRows(std::make_move_iterator(s.incidence.begin()),
+                                             std::make_move_iterator(s.incidence.begin() + originalEquations));
+  out.structure = structureWithRows(system, std::move(originalRows));
   std::vector<bool> eligible(out.structure.variableCount());
   std::vector<bool> occurs(out.structure.variableCount(), false);
   for (const auto& row : out.structure.incidence)

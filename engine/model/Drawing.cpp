@@ -1,7 +1,6 @@
 #include "acausim/engine/model/Drawing.h"
 
 #include <string_view>
-#include <unordered_map>
 
 #include "acausim/engine/expr/FlatHashMap.h"
 #include "acausim/engine/expr/Transform.h"
@@ -37,17 +36,17 @@ FlatDrawing takeDrawing(FlatSystem& flat) {
   if (d.primitives.empty()) return d;
   // Only the names the primitives use are kept: their leaves are renumbered into the
   // compact tables (a long chain's drawing reads a few of its many variables).
-  std::unordered_map<std::int64_t, int> variable, discrete;
+  FlatHashMap<std::int64_t, int> variable, discrete;
   const LeafRewriter compact = [&](const Expression& e) -> std::optional<Expression> {
     if (e.operation() == Operation::Variable) {
-      const auto [it, inserted] = variable.emplace(e.index(), static_cast<int>(d.variableNames.size()));
+      const auto [at, inserted] = variable.insert(e.index(), static_cast<int>(d.variableNames.size()));
       if (inserted) d.variableNames.push_back(flat.variables.at(static_cast<std::size_t>(e.index())).name);
-      return makeLeaf(Operation::Variable, it->second);
+      return makeLeaf(Operation::Variable, *at);
     }
     if (e.operation() == Operation::Discrete) {
-      const auto [it, inserted] = discrete.emplace(e.index(), static_cast<int>(d.discreteNames.size()));
+      const auto [at, inserted] = discrete.insert(e.index(), static_cast<int>(d.discreteNames.size()));
       if (inserted) d.discreteNames.push_back(flat.discretes.at(static_cast<std::size_t>(e.index())).name);
-      return makeLeaf(Operation::Discrete, it->second);
+      return makeLeaf(Operation::Discrete, *at);
     }
     return std::nullopt;
   };
