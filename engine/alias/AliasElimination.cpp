@@ -229,11 +229,10 @@ AliasResult eliminateAliases(FlatSystem input) {
   out.variables.reserve(static_cast<std::size_t>(n));  // the kept variables and their derivatives, at most n
   for (int v = 0; v < n; ++v) {
     if (derivativeOf[v] >= 0 || link[v].representative != v) continue;
-    FlatVariable copy = std::move(attributes[v]);  // map() below reads the attributes of derivatives only
-    copy.derivative = -1;
-    copy.derivativeOf = -1;
     newIndex[v] = static_cast<int>(out.variables.size());
-    out.variables.push_back(std::move(copy));
+    out.variables.push_back(std::move(attributes[v]));  // map() below reads the attributes of derivatives only
+    out.variables.back().derivative = -1;
+    out.variables.back().derivativeOf = -1;
   }
   std::vector<std::optional<Expression>> mapped(n);
   std::function<Expression(int)> map = [&](int v) -> Expression {
@@ -312,7 +311,9 @@ AliasResult eliminateAliases(FlatSystem input) {
     if (derivativeOf[v] >= 0 || newIndex[v] >= 0) continue;
     const Expression value = map(v);
     const auto original = declared.find(v);
-    result.aliases.push_back({original != declared.end() ? std::move(original->second) : std::move(attributes[v]), value});
+    result.aliases.emplace_back();  // filled in place: a FlatVariable moved once, not twice
+    result.aliases.back().variable = original != declared.end() ? std::move(original->second) : std::move(attributes[v]);
+    result.aliases.back().value = value;
   }
   result.removedEquations = removed;
   return result;

@@ -175,15 +175,18 @@ namespace {
 // The constants the factory and the differentiators make most often, one shared node each
 // (compared by their bits, so -0.0 stays a node of its own).
 NodePointer constantNode(double value) {
-  static const NodePointer one = newLeaf(Operation::Constant, 1.0, -1), minusOne = newLeaf(Operation::Constant, -1.0, -1),
-                           two = newLeaf(Operation::Constant, 2.0, -1), half = newLeaf(Operation::Constant, 0.5, -1);
   std::uint64_t bits;
   std::memcpy(&bits, &value, sizeof bits);
-  if (bits == 0) return zeroNode();
-  if (value == 1.0) return one;
-  if (value == -1.0) return minusOne;
-  if (value == 2.0) return two;
-  if (value == 0.5) return half;
+  if (bits == 0) return zeroNode();  // the most frequent, before any other static is touched
+  struct Common {
+    NodePointer one, minusOne, two, half;
+  };
+  static const Common common{newLeaf(Operation::Constant, 1.0, -1), newLeaf(Operation::Constant, -1.0, -1),
+                             newLeaf(Operation::Constant, 2.0, -1), newLeaf(Operation::Constant, 0.5, -1)};
+  if (value == 1.0) return common.one;
+  if (value == -1.0) return common.minusOne;
+  if (value == 2.0) return common.two;
+  if (value == 0.5) return common.half;
   return newLeaf(Operation::Constant, value, -1);
 }
 }  // namespace

@@ -56,6 +56,7 @@ double evaluateMemo(const Expression& e, const LeafValue& leafValue, FlatHashMap
 }  // namespace
 
 double evaluate(const Expression& e, const LeafValue& leafValue) {
+  if (e.isConstant()) return e.constantValue();  // as evaluateMemo gives it, without a memo
   FlatHashMap<const ExpressionNode*, double, AddressHash> memo;
   return evaluateMemo(e, leafValue, memo);
 }
@@ -65,6 +66,7 @@ namespace {
 // until `visit` returns true; true if it did.
 template <class Visit>
 bool anyNode(const Expression& e, Visit visit) {
+  if (e.node().arguments.empty()) return visit(e.node());  // a leaf (most start values): no walk
   FlatHashMap<const ExpressionNode*, char, AddressHash> seen;
   std::vector<const ExpressionNode*> stack{e.get()};
   while (!stack.empty()) {

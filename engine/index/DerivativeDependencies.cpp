@@ -148,6 +148,11 @@ DerivativeDependencies combineDependentDerivativeRows(FlatSystem system) {
   std::vector<char> candidate(equationCount, 0);
   LeafCollector collector;
   std::vector<std::int64_t> leaves;
+  // partialDerivative(residual, Variable, seed), by one differentiator cleared per call
+  std::int64_t seed = -1;
+  Differentiator partial([&](const ExpressionNode& leaf) {
+    return constant(leaf.operation == Operation::Variable && leaf.index == seed ? 1.0 : 0.0);
+  });
   for (int e = 0; e < equationCount; ++e) {
     const Expression& residual = system.equations[e].residual;
     bool constant = true;
@@ -155,7 +160,9 @@ DerivativeDependencies combineDependentDerivativeRows(FlatSystem system) {
     collector.collect(residual, Operation::Variable, leaves);
     for (auto v : leaves) {
       if (system.variables[v].derivativeOf < 0) continue;
-      const Expression a = partialDerivative(residual, Operation::Variable, v);
+      seed = v;
+      partial.clear();
+      const Expression a = partial(residual);
       if (!isRunConstant(a)) {
         constant = false;
         break;
