@@ -410,6 +410,7 @@ void print(std::string& out, const Expression& e, const LeafNamer& namer, int bu
 
 std::string toString(const Expression& e, const LeafNamer& namer) {
   std::string out;
+  out.reserve(64);  // most texts (hierarchical names) outgrow the short-string buffer at once
   print(out, e, namer, 24);
   return out;
 }

@@ -1,5 +1,6 @@
 #include "acausim/engine/model/Flatten.h"
 
+#include <algorithm>
 #include <map>
 #include <numeric>
 #include <set>
@@ -72,7 +73,8 @@ class Flattener {
     flat_.variables.reserve(variables);
     flat_.parameters.reserve(parameters);
     flat_.discretes.reserve(discretes);
-    flat_.equations.reserve(equations);
+    // a balanced model has as many equations (the connections' too) as unknowns
+    flat_.equations.reserve(std::max(equations, variables));
     flat_.components.reserve(components);
     startValues_.reserve(variables);
     parameterDefaults_.reserve(parameters);
@@ -170,8 +172,18 @@ class Flattener {
       const Expression lhs = substitution(d.equation.lhs);
       e.residual = lhs - rhs;
       e.component = path;
-      std::string text = flat_.text(lhs) + " = " + flat_.text(rhs);
-      e.description = d.description.empty() ? std::move(text) : d.description + ": " + text;
+      // "description: lhs = rhs" built in one string of the right size
+      const std::string lhsText = flat_.text(lhs), rhsText = flat_.text(rhs);
+      std::string text;
+      text.reserve((d.description.empty() ? 0 : d.description.size() + 2) + lhsText.size() + 3 + rhsText.size());
+      if (!d.description.empty()) {
+        text += d.description;
+        text += ": ";
+      }
+      text += lhsText;
+      text += " = ";
+      text += rhsText;
+      e.description = std::move(text);
       flat_.equations.push_back(std::move(e));
     }
     for (const auto& child : c.children()) equations(*child, substitution);
