@@ -107,6 +107,18 @@ bool linearForm(const Expression& e, double scale, LinearForm& form) {
   return linearForm(e, scale, form, hasVariable);
 }
 
+// c * b + a (productFirst) or a + c * b, the very expression those operators build, without
+// building c * b when b is a constant: then c * b folds to the constant c * value(b), and the
+// sum folds too (a constant) or simplifies to a (a product of 0). Most aliases have the
+// offset 0, and this is on the path of every one.
+Expression addScaled(double c, const Expression& b, const Expression& a, bool productFirst) {
+  if (!b.isConstant()) return productFirst ? c * b + a : a + c * b;
+  const double product = c * b.constantValue();
+  if (a.isConstant()) return constant(productFirst ? product + a.constantValue() : a.constantValue() + product);
+  if (product == 0.0) return a;  // x + 0 and 0 + x are x (for either zero)
+  return productFirst ? constant(product) + a : a + constant(product);
+}
+
 // variable = sign * representative + offset; representative -1 means "a constant".
 struct AliasLink {
   int representative;
@@ -148,7 +160,7 @@ AliasResult eliminateAliases(FlatSystem input) {
     if (link[v].representative == v) return {v, 1.0, constant(0.0)};
     if (link[v].representative < 0) return link[v];
     const AliasLink up = resolve(link[v].representative);
-    link[v] = {up.representative, link[v].sign * up.sign, link[v].sign * up.offset + link[v].offset};
+    link[v] = {up.representative, link[v].sign * up.sign, addScaled(link[v].sign, up.offset, link[v].offset, true)};
     return link[v];
   };
 
@@ -175,7 +187,7 @@ AliasResult eliminateAliases(FlatSystem input) {
     Expression rest = form.offset;
     for (const auto& [v, c] : terms) {
       const AliasLink r = resolve(v);
-      rest = rest + c * r.offset;
+      rest = addScaled(c, r.offset, rest, false);  // rest + c * r.offset
       if (r.representative >= 0) factor.coefficient(r.representative) += c * r.sign;
     }
     roots.clear();
