@@ -70,7 +70,9 @@ class Flattener {
       ++components;
       for (const auto& child : c->children()) pending.push_back(child.get());
     }
-    flat_.variables.reserve(variables);
+    // with room for derivative variables (der(x) in the equations adds them as it is met;
+    // the built-in models have one for every five to eight variables)
+    flat_.variables.reserve(variables + variables / 4);
     flat_.parameters.reserve(parameters);
     flat_.discretes.reserve(discretes);
     // a balanced model has as many equations (the connections' too) as unknowns
