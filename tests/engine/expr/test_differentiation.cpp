@@ -5,6 +5,7 @@
 
 #include "acausim/engine/expr/Differentiation.h"
 #include "acausim/engine/expr/Transform.h"
+#include "tests/engine/expr/SameGraph.h"
 
 using namespace acausim;
 
@@ -65,4 +66,31 @@ TEST(Differentiation, SharedSubgraphsStayShared) {
   for (int i = 0; i < 20; ++i) f = f * f;
   const Expression d = partialDerivative(f, Operation::Variable, 0);
   EXPECT_LT(countNodes(d), 200u);
+}
+
+// TimeDerivative differentiates many expressions with one memo's memory: each result must be
+// the graph timeDerivative builds, with der() asked for in the same order.
+TEST(Differentiation, TimeDerivativeInARowMatchesTheOneShotFunction) {
+  const Expression x = var(0), y = var(1), t = time();
+  const Expression s = sin(x * y);
+  const std::vector<Expression> expressions = {x * x + sin(t) * y, s * s + s, y / x - ifThenElse(noEvent(x > y), x, y * y),
+                                               s * s + s, sqrt(x) * exp(y), constant(2.0), y};
+  std::vector<std::int64_t> asked, askedFresh;
+  TimeDerivative reused([&](std::int64_t v) {
+    asked.push_back(v);
+    return var(static_cast<int>(v) + 2);
+  });
+  for (const Expression& e : expressions) {
+    asked.clear();
+    askedFresh.clear();
+    const Expression mine = reused(e);
+    const Expression fresh = timeDerivative(e, [&](std::int64_t v) {
+      askedFresh.push_back(v);
+      return var(static_cast<int>(v) + 2);
+    });
+    EXPECT_TRUE(test::sameGraph(mine, fresh));
+    EXPECT_EQ(asked, askedFresh);
+  }
+  const std::vector<double> p{1.5, -2.0, 0.3, 0.4};
+  EXPECT_NEAR(at(reused(x * x + sin(t) * y), p), 2 * 1.5 * 0.3 + std::cos(0.7) * -2.0 + std::sin(0.7) * 0.4, 1e-14);
 }

@@ -4,6 +4,7 @@
 
 #include "acausim/engine/expr/Expression.h"
 #include "acausim/engine/expr/Transform.h"
+#include "tests/engine/expr/SameGraph.h"
 
 using namespace acausim;
 
@@ -76,4 +77,63 @@ TEST(Expression, SubstituteReplacesLeaves) {
   EXPECT_DOUBLE_EQ(at(r, 3.0, 100.0), 15.0);
   EXPECT_EQ(collectLeaves(e, Operation::Variable), (std::vector<std::int64_t>{0, 1}));
   EXPECT_EQ(collectLeaves(r, Operation::Variable), (std::vector<std::int64_t>{0}));
+}
+
+
+// The compiler's walks keep their tables from one expression to the next (LeafCollector,
+// Substitution::clear, FlatHashMap::clear): each result must be the one a fresh walk gives.
+TEST(Expression, ReusedLeafCollectorGivesTheLeavesOfEachExpression) {
+  const Expression x = var(0), y = var(1), z = var(2), p = makeLeaf(Operation::Parameter, 4);
+  Expression big = 0.0;
+  for (int k = 0; k < 300; ++k) big = big + var(k % 7) * sin(var(k));  // a large table first
+  const std::vector<Expression> expressions = {big, x * y + p, sin(z) * sin(z), p * 2.0, constant(1.5), y, big + z};
+  LeafCollector collector;
+  std::vector<std::int64_t> leaves;
+  for (const Expression& e : expressions) {
+    collector.collect(e, Operation::Variable, leaves);
+    EXPECT_EQ(leaves, collectLeaves(e, Operation::Variable));
+    collector.collect(e, Operation::Parameter, leaves);
+    EXPECT_EQ(leaves, collectLeaves(e, Operation::Parameter));
+  }
+  collector.collect(x * y + p, Operation::Variable, leaves);
+  EXPECT_EQ(leaves, (std::vector<std::int64_t>{0, 1}));
+}
+
+TEST(Expression, ClearedSubstitutionRewritesAsANewOne) {
+  const Expression x = var(0), y = var(1);
+  int calls = 0;
+  const LeafRewriter doubleY = [&](const Expression& leaf) -> std::optional<Expression> {
+    ++calls;
+    if (leaf.operation() == Operation::Variable && leaf.index() == 1) return y * 2.0;
+    return std::nullopt;
+  };
+  Substitution reused(doubleY);
+  const std::vector<Expression> expressions = {x * y + y, sin(y) - x, x * y + y, y};
+  for (const Expression& e : expressions) {
+    reused.clear();
+    const int before = calls;
+    const Expression mine = reused(e);
+    const int mineCalls = calls - before;
+    const Expression fresh = substitute(e, doubleY);
+    EXPECT_TRUE(test::sameGraph(mine, fresh)) << text(mine) << " vs " << text(fresh);
+    EXPECT_EQ(mineCalls, calls - before - mineCalls);  // every leaf asked again after clear()
+  }
+  EXPECT_DOUBLE_EQ(at(reused(x * y + y), 3.0, 5.0), 3.0 * 10.0 + 10.0);
+}
+
+TEST(Expression, FlatHashMapClearKeepsNothing) {
+  FlatHashMap<int, int> map;
+  for (int k = 0; k < 5000; ++k) map.insert(k, 2 * k);
+  map.clear();  // a large table for few entries afterwards: dropped
+  EXPECT_TRUE(map.empty());
+  for (int k = 0; k < 5000; ++k) ASSERT_EQ(map.find(k), nullptr);
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 40; ++k) EXPECT_TRUE(map.insert(k + round, k).second);
+    EXPECT_EQ(map.size(), 40u);
+    for (int k = 0; k < 40; ++k) ASSERT_NE(map.find(k + round), nullptr);
+    EXPECT_EQ(*map.find(round + 39), 39);
+    EXPECT_EQ(map.find(round + 40), nullptr);
+    map.clear();  // a table in proportion: zeroed and kept
+    EXPECT_EQ(map.find(round), nullptr);
+  }
 }

@@ -6,6 +6,7 @@
 #include "acausim/engine/expr/Differentiation.h"
 #include "acausim/engine/expr/Gradient.h"
 #include "acausim/engine/expr/Transform.h"
+#include "tests/engine/expr/SameGraph.h"
 
 using namespace acausim;
 
@@ -110,4 +111,30 @@ TEST(Gradient, UntakenBranchThatOverflowsDoesNotPoisonThePartial) {
     EXPECT_NEAR(dx, at(partialDerivative(f, Operation::Variable, 0), p), 1e-12 * (1 + std::fabs(dx))) << point;
     EXPECT_NEAR(dy, at(partialDerivative(f, Operation::Variable, 1), p), 1e-12) << point;
   }
+}
+
+// GradientSweeper sweeps many residuals with the same buffers (conditionals' branches swept
+// inside the sweep that reaches them, one set of buffers per depth): each expression's
+// partials must be the graphs gradient() builds, for the same leaves in the same order.
+TEST(Gradient, SweeperInARowMatchesTheOneShotFunction) {
+  const Expression x = var(0), y = var(1), z = var(2);
+  Expression many = 0.0;  // more leaves than the insertion sort handles, some leaf nodes repeated
+  for (int k = 0; k < 60; ++k) many = many + var(k % 23) * var((7 * k) % 40) + sin(var(k % 5));
+  const Expression shared = cos(x * y);
+  const std::vector<Expression> expressions = {
+      x * y + z, ifThenElse(noEvent(x > 0.0), min(y * y, z), max(x, shared * z)) * shared, many,
+      logistic(x, 0.0, 50.0) * y + max(sqrt(x), y), many * ifThenElse(noEvent(y > z), x, many), constant(3.0), x};
+  GradientSweeper sweeper(Operation::Variable);
+  for (const Expression& e : expressions) {
+    const auto mine = sweeper(e);
+    const auto fresh = gradient(e, Operation::Variable);
+    ASSERT_EQ(mine.size(), fresh.size());
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+      EXPECT_EQ(mine[k].first, fresh[k].first);
+      EXPECT_TRUE(test::sameGraph(mine[k].second, fresh[k].second)) << "partial " << k;
+    }
+  }
+  const auto partials = sweeper(x * y + z);
+  ASSERT_EQ(partials.size(), 3u);
+  EXPECT_DOUBLE_EQ(at(partials[0].second, {2.0, 5.0, 1.0}), 5.0);
 }
