@@ -1,9 +1,10 @@
 #include "acausim/engine/alias/AliasElimination.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
-#include <map>
 #include <optional>
+#include <unordered_map>
 
 #include "acausim/engine/expr/Differentiation.h"
 #include "acausim/engine/expr/FlatHashMap.h"
@@ -16,8 +17,19 @@ namespace {
 
 // residual = sum coefficient_i * variable_i + offset, offset free of variables.
 struct LinearForm {
-  std::map<int, double> coefficients;
+  // sorted by variable: a few terms, so a vector rather than a tree node per term
+  std::vector<std::pair<int, double>> coefficients;
   Expression offset = constant(0.0);
+  double& coefficient(int variable) {
+    auto at = std::lower_bound(coefficients.begin(), coefficients.end(), variable,
+                               [](const std::pair<int, double>& term, int v) { return term.first < v; });
+    if (at == coefficients.end() || at->first != variable) at = coefficients.insert(at, {variable, 0.0});
+    return at->second;
+  }
+  void clear() {
+    coefficients.clear();
+    offset = constant(0.0);
+  }
 };
 
 // Whether a sub-graph contains a Variable leaf, memoized over the sub-graphs of one residual
@@ -27,29 +39,46 @@ class VariableOccurrence {
  public:
   bool operator()(const Expression& root) {
     if (const char* known = memo_.find(root.get())) return *known;
-    std::vector<std::pair<const Expression*, bool>> stack{{&root, false}};
-    while (!stack.empty()) {
-      auto [e, expanded] = stack.back();
-      if (memo_.contains(e->get())) {
-        stack.pop_back();
+    // post-order walk by frames (node, next argument, whether one below holds a variable):
+    // each argument is looked up once, and the walk stops below a node at its first
+    // argument with a variable
+    frames_.clear();
+    frames_.push_back({root.get(), 0, false});
+    bool result = false;
+    while (!frames_.empty()) {
+      Frame& frame = frames_.back();
+      if (!frame.contains && frame.next < frame.node->arguments.size()) {
+        const ExpressionNode* argument = frame.node->arguments[frame.next].get();
+        if (const char* known = memo_.find(argument)) {
+          frame.contains = *known != 0;
+          ++frame.next;
+        } else {
+          frames_.push_back({argument, 0, false});
+        }
         continue;
       }
-      if (!expanded && e->argumentCount() > 0) {
-        stack.back().second = true;
-        for (std::size_t i = 0; i < e->argumentCount(); ++i)
-          if (!memo_.contains(e->argument(i).get())) stack.push_back({&e->argument(i), false});
-        continue;
+      const bool contains = frame.contains || frame.node->operation == Operation::Variable;
+      memo_.insert(frame.node, contains ? 1 : 0);
+      frames_.pop_back();
+      if (frames_.empty()) {
+        result = contains;
+      } else {
+        Frame& parent = frames_.back();
+        parent.contains = contains;
+        ++parent.next;
       }
-      stack.pop_back();
-      bool contains = e->operation() == Operation::Variable;
-      for (std::size_t i = 0; i < e->argumentCount() && !contains; ++i) contains = *memo_.find(e->argument(i).get()) != 0;
-      memo_.insert(e->get(), contains ? 1 : 0);
     }
-    return *memo_.find(root.get());
+    return result;
   }
 
  private:
-  FlatHashMap<const ExpressionNode*, char, AddressHash> memo_;  // the residual keeps its nodes alive
+  struct Frame {
+    const ExpressionNode* node;
+    std::size_t next;
+    bool contains;
+  };
+  FlatHashMap<const ExpressionNode*, char, AddressHash> memo_;  // the residuals keep their nodes alive
+  std::vector<Frame> frames_;
 };
 
 bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOccurrence& hasVariable, int budget = 64) {
@@ -59,7 +88,7 @@ bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOcc
     return true;
   }
   switch (e.operation()) {
-    case Operation::Variable: form.coefficients[static_cast<int>(e.index())] += scale; return true;
+    case Operation::Variable: form.coefficient(static_cast<int>(e.index())) += scale; return true;
     case Operation::Add:
       return linearForm(e.argument(0), scale, form, hasVariable, budget - 1) && linearForm(e.argument(1), scale, form, hasVariable, budget - 1);
     case Operation::Subtract:
@@ -76,6 +105,18 @@ bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOcc
 bool linearForm(const Expression& e, double scale, LinearForm& form) {
   VariableOccurrence hasVariable;
   return linearForm(e, scale, form, hasVariable);
+}
+
+// c * b + a (productFirst) or a + c * b, the very expression those operators build, without
+// building c * b when b is a constant: then c * b folds to the constant c * value(b), and the
+// sum folds too (a constant) or simplifies to a (a product of 0). Most aliases have the
+// offset 0, and this is on the path of every one.
+Expression addScaled(double c, const Expression& b, const Expression& a, bool productFirst) {
+  if (!b.isConstant()) return productFirst ? c * b + a : a + c * b;
+  const double product = c * b.constantValue();
+  if (a.isConstant()) return constant(productFirst ? product + a.constantValue() : a.constantValue() + product);
+  if (product == 0.0) return a;  // x + 0 and 0 + x are x (for either zero)
+  return productFirst ? constant(product) + a : a + constant(product);
 }
 
 // variable = sign * representative + offset; representative -1 means "a constant".
@@ -98,43 +139,59 @@ int keepScore(const FlatVariable& v) {
 
 }  // namespace
 
-AliasResult eliminateAliases(const FlatSystem& input) {
+AliasResult eliminateAliases(FlatSystem input) {
   const int n = static_cast<int>(input.variables.size());
   std::vector<AliasLink> link(n);
   for (int i = 0; i < n; ++i) link[i].representative = i;
-  std::vector<FlatVariable> attributes = input.variables;
+  // The variables' attributes as the merging below changes them (moved out of the input:
+  // a copy of every variable cost more than the rest of this loop). The removed variables
+  // are reported with their attributes as declared, so a variable's declared attributes are
+  // kept aside before the merging first changes them.
+  std::vector<int> derivativeOf(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) derivativeOf[v] = input.variables[v].derivativeOf;
+  std::vector<FlatVariable> attributes = std::move(input.variables);
+  std::unordered_map<int, FlatVariable> declared;
+  auto changing = [&](int v) -> FlatVariable& {
+    if (!declared.count(v)) declared.emplace(v, attributes[v]);
+    return attributes[v];
+  };
   // resolve: variable = sign * root + offset (root = -1 for constant)
   std::function<AliasLink(int)> resolve = [&](int v) -> AliasLink {
     if (link[v].representative == v) return {v, 1.0, constant(0.0)};
     if (link[v].representative < 0) return link[v];
     const AliasLink up = resolve(link[v].representative);
-    link[v] = {up.representative, link[v].sign * up.sign, link[v].sign * up.offset + link[v].offset};
+    link[v] = {up.representative, link[v].sign * up.sign, addScaled(link[v].sign, up.offset, link[v].offset, true)};
     return link[v];
   };
 
   std::vector<bool> removedEquation(input.equations.size(), false);
   int removed = 0;
+  // One memo of variable occurrence for all residuals: `input` keeps their nodes alive, and
+  // a node shared by several residuals is walked once.
+  VariableOccurrence hasVariable;
+  LinearForm form, factor;  // factor: sorted by representative, as a map would be
+  std::vector<std::pair<int, double>> terms, roots;  // kept from one equation to the next
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
-    LinearForm form;
-    if (!linearForm(input.equations[k].residual, 1.0, form)) continue;
-    std::vector<std::pair<int, double>> terms;
+    form.clear();
+    if (!linearForm(input.equations[k].residual, 1.0, form, hasVariable)) continue;
+    terms.clear();
     for (const auto& [v, c] : form.coefficients)
       if (c != 0.0) terms.push_back({v, c});
     if (terms.empty() || terms.size() > 2) continue;
     bool eligible = true;
     for (const auto& [v, c] : terms)
-      eligible = eligible && input.variables[v].derivativeOf < 0 && std::fabs(c) == 1.0;
+      eligible = eligible && derivativeOf[v] < 0 && std::fabs(c) == 1.0;
     if (!eligible) continue;
     // Express the equation over representatives: sum factor_r * root_r + rest = 0.
-    std::map<int, double> factor;
+    factor.coefficients.clear();
     Expression rest = form.offset;
     for (const auto& [v, c] : terms) {
       const AliasLink r = resolve(v);
-      rest = rest + c * r.offset;
-      if (r.representative >= 0) factor[r.representative] += c * r.sign;
+      rest = addScaled(c, r.offset, rest, false);  // rest + c * r.offset
+      if (r.representative >= 0) factor.coefficient(r.representative) += c * r.sign;
     }
-    std::vector<std::pair<int, double>> roots;
-    for (const auto& [root, f] : factor)
+    roots.clear();
+    for (const auto& [root, f] : factor.coefficients)
       if (f != 0.0) roots.push_back({root, f});
     if (roots.size() == 1) {
       // f*root + rest = 0  ->  root = -rest/f  (a constant alias)
@@ -153,17 +210,19 @@ AliasResult eliminateAliases(const FlatSystem& input) {
       // factorA*A + factorB*B + rest = 0
       const double sign = keepA ? -factorA / factorB : -factorB / factorA;
       const Expression offset = keepA ? -(1.0 / factorB) * rest : -(1.0 / factorA) * rest;
-      FlatVariable& ve = attributes[eliminated];
-      FlatVariable& vk = attributes[kept];
+      const FlatVariable& ve = attributes[eliminated];
+      const FlatVariable& vk = attributes[kept];
       if (ve.fixed && !vk.fixed) {  // carry the initial condition over: kept = (start - offset)/sign
-        vk.fixed = true;
-        vk.start = (ve.start - offset) * (1.0 / sign);
-        vk.hasStart = true;
+        FlatVariable& changed = changing(kept);
+        changed.fixed = true;
+        changed.start = (ve.start - offset) * (1.0 / sign);
+        changed.hasStart = true;
       } else if (!vk.hasStart && ve.hasStart) {
-        vk.start = (ve.start - offset) * (1.0 / sign);
-        vk.hasStart = true;
+        FlatVariable& changed = changing(kept);
+        changed.start = (ve.start - offset) * (1.0 / sign);
+        changed.hasStart = true;
       }
-      vk.stateSelect = std::max(vk.stateSelect, ve.stateSelect);
+      if (ve.stateSelect > vk.stateSelect) changing(kept).stateSelect = ve.stateSelect;
       link[eliminated] = {kept, sign, offset};
     } else {
       continue;  // 0 = constant (redundant or inconsistent): left for the solver to report
@@ -175,25 +234,25 @@ AliasResult eliminateAliases(const FlatSystem& input) {
   // Build the reduced system: kept base variables first, derivatives created as needed.
   AliasResult result;
   FlatSystem& out = result.system;
-  out.parameters = input.parameters;
-  out.discretes = input.discretes;
-  out.components = input.components;
+  out.parameters = std::move(input.parameters);
+  out.discretes = std::move(input.discretes);
+  out.components = std::move(input.components);
   std::vector<int> newIndex(n, -1);
+  out.variables.reserve(static_cast<std::size_t>(n));  // the kept variables and their derivatives, at most n
   for (int v = 0; v < n; ++v) {
-    if (input.variables[v].derivativeOf >= 0 || link[v].representative != v) continue;
-    FlatVariable copy = attributes[v];
-    copy.derivative = -1;
-    copy.derivativeOf = -1;
+    if (derivativeOf[v] >= 0 || link[v].representative != v) continue;
     newIndex[v] = static_cast<int>(out.variables.size());
-    out.variables.push_back(copy);
+    out.variables.push_back(std::move(attributes[v]));  // map() below reads the attributes of derivatives only
+    out.variables.back().derivative = -1;
+    out.variables.back().derivativeOf = -1;
   }
   std::vector<std::optional<Expression>> mapped(n);
   std::function<Expression(int)> map = [&](int v) -> Expression {
     if (mapped[v]) return *mapped[v];
     Expression e;
-    const FlatVariable& old = input.variables[v];
-    if (old.derivativeOf >= 0) {
-      const Expression base = map(old.derivativeOf);
+    const int oldDerivativeOf = derivativeOf[v];
+    if (oldDerivativeOf >= 0) {
+      const Expression base = map(oldDerivativeOf);
       if (base.operation() == Operation::Variable) {
         const int k = static_cast<int>(base.index());
         const bool fresh = out.variables[k].derivative < 0;
@@ -228,16 +287,19 @@ AliasResult eliminateAliases(const FlatSystem& input) {
     if (leaf.operation() == Operation::PreVariable) return toPre(map(static_cast<int>(leaf.index())));
     return std::nullopt;
   });
+  out.equations.reserve(input.equations.size() - static_cast<std::size_t>(removed));
   for (std::size_t k = 0; k < input.equations.size(); ++k) {
     if (removedEquation[k]) continue;
-    FlatEquation e = input.equations[k];
+    FlatEquation e = std::move(input.equations[k]);
     e.residual = substitution(e.residual);
-    out.equations.push_back(e);
+    out.equations.push_back(std::move(e));
   }
+  // A variable's name (a kept base variable's attributes have moved to `out`).
+  auto nameOf = [&](int v) -> const std::string& { return newIndex[v] >= 0 ? out.variables[newIndex[v]].name : attributes[v].name; };
   // When-clauses: expressions follow the substitution; reinit(v, value) of an eliminated
   // v = s*w + o becomes reinit(w, (value - o)/s).
-  for (const FlatWhen& w : input.whens) {
-    FlatWhen copy = w;
+  for (FlatWhen& w : input.whens) {
+    FlatWhen copy = std::move(w);
     for (auto& b : copy.branches) {
       b.condition = substitution(b.condition);
       for (auto& a : b.actions) {
@@ -246,19 +308,24 @@ AliasResult eliminateAliases(const FlatSystem& input) {
         const Expression target = map(a.target);
         LinearForm form;
         if (!linearForm(target, 1.0, form) || form.coefficients.size() != 1 || std::fabs(form.coefficients.begin()->second) != 1.0)
-          throw ModelDefinitionError("reinit(" + input.variables[a.target].name + ", ...) in '" + (w.component.empty() ? "(model)" : w.component) +
+          throw ModelDefinitionError("reinit(" + nameOf(a.target) + ", ...) in '" + (copy.component.empty() ? "(model)" : copy.component) +
                                      "': the variable is fixed by the equations (it is " + out.text(target) + "), it cannot be re-initialized");
         const double s = form.coefficients.begin()->second;
         a.target = form.coefficients.begin()->first;
         a.value = (a.value - form.offset) * (1.0 / s);
       }
     }
-    out.whens.push_back(copy);
+    out.whens.push_back(std::move(copy));
   }
   // Start values are parameter expressions: unaffected. Report removed base variables.
+  result.aliases.reserve(static_cast<std::size_t>(n) - std::min(static_cast<std::size_t>(n), out.variables.size()));
   for (int v = 0; v < n; ++v) {
-    if (input.variables[v].derivativeOf >= 0 || newIndex[v] >= 0) continue;
-    result.aliases.push_back({input.variables[v], map(v)});
+    if (derivativeOf[v] >= 0 || newIndex[v] >= 0) continue;
+    const Expression value = map(v);
+    const auto original = declared.find(v);
+    result.aliases.emplace_back();  // filled in place: a FlatVariable moved once, not twice
+    result.aliases.back().variable = original != declared.end() ? std::move(original->second) : std::move(attributes[v]);
+    result.aliases.back().value = value;
   }
   result.removedEquations = removed;
   return result;

@@ -6,30 +6,25 @@
 
 namespace acausim {
 
-namespace {
-bool isRewritable(Operation op) {
-  return operationArity(op) == 0 || op == Operation::Derivative || op == Operation::Pre;
-}
-}  // namespace
-
 Expression Substitution::operator()(const Expression& e) {
   if (const auto* found = memo_.find(e.get())) return found->second;
-  Expression result = e;
-  bool done = false;
-  if (isRewritable(e.operation())) {
+  const ExpressionNode& n = e.node();
+  // Leaves, der() and pre() go to the callback (a node without arguments is a leaf).
+  if (n.arguments.empty() || n.operation == Operation::Derivative || n.operation == Operation::Pre) {
     if (auto replacement = rewrite_(e)) {
-      result = *replacement;
-      done = true;
+      memo_.insert(e.get(), std::make_pair(e, *replacement));
+      return std::move(*replacement);
     }
   }
-  if (!done && e.argumentCount() > 0) {
+  Expression result = e;
+  if (!n.arguments.empty()) {
     ExpressionArguments arguments;
     bool changed = false;
-    for (std::size_t i = 0; i < e.argumentCount(); ++i) {
-      arguments.push((*this)(e.argument(i)));
-      changed = changed || !arguments[i].sameNodeAs(e.argument(i));
+    for (const Expression& a : n.arguments) {
+      arguments.push((*this)(a));
+      changed = changed || !arguments[arguments.size() - 1].sameNodeAs(a);
     }
-    if (changed) result = makeNode(e.operation(), std::move(arguments));
+    if (changed) result = makeNode(n.operation, std::move(arguments));
   }
   memo_.insert(e.get(), std::make_pair(e, result));
   return result;
@@ -61,6 +56,7 @@ double evaluateMemo(const Expression& e, const LeafValue& leafValue, FlatHashMap
 }  // namespace
 
 double evaluate(const Expression& e, const LeafValue& leafValue) {
+  if (e.isConstant()) return e.constantValue();  // as evaluateMemo gives it, without a memo
   FlatHashMap<const ExpressionNode*, double, AddressHash> memo;
   return evaluateMemo(e, leafValue, memo);
 }
@@ -70,6 +66,7 @@ namespace {
 // until `visit` returns true; true if it did.
 template <class Visit>
 bool anyNode(const Expression& e, Visit visit) {
+  if (e.node().arguments.empty()) return visit(e.node());  // a leaf (most start values): no walk
   FlatHashMap<const ExpressionNode*, char, AddressHash> seen;
   std::vector<const ExpressionNode*> stack{e.get()};
   while (!stack.empty()) {
@@ -83,14 +80,33 @@ bool anyNode(const Expression& e, Visit visit) {
 }
 }  // namespace
 
+void LeafCollector::collect(const Expression& e, Operation kind, std::vector<std::int64_t>& leaves) {
+  leaves.clear();
+  seen_.clear();
+  stack_.clear();
+  // Only inner nodes go through the table: a leaf is recorded each time it is reached and
+  // the duplicates are dropped by the sort, which is cheaper than a lookup per leaf.
+  auto reach = [&](const ExpressionNode* n) {
+    if (n->arguments.empty()) {
+      if (n->operation == kind) leaves.push_back(n->index);
+    } else if (seen_.insert(n, 1).second) {
+      stack_.push_back(n);
+    }
+  };
+  reach(e.get());
+  while (!stack_.empty()) {
+    const ExpressionNode* n = stack_.back();
+    stack_.pop_back();
+    for (const auto& a : n->arguments) reach(a.get());
+  }
+  std::sort(leaves.begin(), leaves.end());
+  leaves.erase(std::unique(leaves.begin(), leaves.end()), leaves.end());
+}
+
 std::vector<std::int64_t> collectLeaves(const Expression& e, Operation kind) {
+  LeafCollector collector;
   std::vector<std::int64_t> result;
-  anyNode(e, [&](const ExpressionNode& n) {
-    if (n.operation == kind && n.arguments.empty()) result.push_back(n.index);
-    return false;
-  });
-  std::sort(result.begin(), result.end());
-  result.erase(std::unique(result.begin(), result.end()), result.end());
+  collector.collect(e, kind, result);
   return result;
 }
 

@@ -55,7 +55,8 @@ std::array<std::vector<double>, kPoints> parameterPoints(const FlatSystem& syste
       if (state[p] == 1) return NAN;  // a cycle: the model's own check reports it later
       state[p] = 1;
       const FlatParameter& q = system.parameters[p];
-      double v = evaluate(q.value, [&](const ExpressionNode& leaf) -> double {
+      // (a constant is its value, as evaluate() would give it, without a walk)
+      double v = q.value.isConstant() ? q.value.constantValue() : evaluate(q.value, [&](const ExpressionNode& leaf) -> double {
         return leaf.operation == Operation::Parameter ? valueOf(static_cast<int>(leaf.index)) : NAN;
       });
       // Only parameters given as constants are moved; derived ones follow them.
@@ -145,13 +146,23 @@ DerivativeDependencies combineDependentDerivativeRows(FlatSystem system) {
   // coefficients.
   std::vector<Row> rows(equationCount);
   std::vector<char> candidate(equationCount, 0);
+  LeafCollector collector;
+  std::vector<std::int64_t> leaves;
+  // partialDerivative(residual, Variable, seed), by one differentiator cleared per call
+  std::int64_t seed = -1;
+  Differentiator partial([&](const ExpressionNode& leaf) {
+    return constant(leaf.operation == Operation::Variable && leaf.index == seed ? 1.0 : 0.0);
+  });
   for (int e = 0; e < equationCount; ++e) {
     const Expression& residual = system.equations[e].residual;
     bool constant = true;
     Row row;
-    for (auto v : collectLeaves(residual, Operation::Variable)) {
+    collector.collect(residual, Operation::Variable, leaves);
+    for (auto v : leaves) {
       if (system.variables[v].derivativeOf < 0) continue;
-      const Expression a = partialDerivative(residual, Operation::Variable, v);
+      seed = v;
+      partial.clear();
+      const Expression a = partial(residual);
       if (!isRunConstant(a)) {
         constant = false;
         break;

@@ -1,6 +1,7 @@
 #include "acausim/engine/index/IndexReduction.h"
 
 #include <algorithm>
+#include <iterator>
 #include <sstream>
 
 #include "acausim/engine/expr/Differentiation.h"
@@ -10,7 +11,11 @@
 
 namespace acausim {
 
-structure::StructuralSystem structureOf(const FlatSystem& system) {
+namespace {
+
+// structureOf, with the incidence rows of the first equations given (they are known when the
+// equations have not changed since they were computed).
+structure::StructuralSystem structureWithRows(const FlatSystem& system, std::vector<std::vector<int>> firstRows) {
   structure::StructuralSystem s;
   const std::size_t n = system.variables.size();
   s.variableDerivative.assign(n, -1);
@@ -21,10 +26,15 @@ structure::StructuralSystem structureOf(const FlatSystem& system) {
   }
   s.equationDerivative.assign(system.equations.size(), -1);
   s.equationAntiderivative.assign(system.equations.size(), -1);
+  LeafCollector collector;
+  std::vector<std::int64_t> leaves;
+  s.incidence = std::move(firstRows);
+  s.incidence.reserve(system.equations.size());
   for (std::size_t e = 0; e < system.equations.size(); ++e) {
-    std::vector<int> row;
-    for (auto v : collectLeaves(system.equations[e].residual, Operation::Variable)) row.push_back(static_cast<int>(v));
-    s.incidence.push_back(row);
+    if (e >= s.incidence.size()) {
+      collector.collect(system.equations[e].residual, Operation::Variable, leaves);
+      s.incidence.emplace_back(leaves.begin(), leaves.end());
+    }
     const int from = system.equations[e].differentiatedFrom;
     if (from >= 0) {
       s.equationAntiderivative[e] = from;
@@ -45,6 +55,10 @@ structure::StructuralSystem structureOf(const FlatSystem& system) {
   }
   return s;
 }
+
+}  // namespace
+
+structure::StructuralSystem structureOf(const FlatSystem& system) { return structureWithRows(system, {}); }
 
 namespace {
 
@@ -86,12 +100,14 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
   structure::StructuralSystem s = structureOf(system);
   const int originalVariables = s.variableCount();
   const int originalEquations = s.equationCount();
-  const structure::StructuralSystem original = s;
   structure::PantelidesResult p = structure::pantelides(s);
   if (!p.success) {
     // `s` may have grown (the iteration limit stops Pantelides part-way) and no longer
     // matches the flat tables: name what is wrong on the original structure, with every
     // variable and derivative counted as an unknown (the matching Pantelides assumes).
+    // (The system is unchanged so far: its structure is made again here rather than copied
+    // before every Pantelides run for this path only.)
+    const structure::StructuralSystem original = structureOf(system);
     const structure::Matching all = structure::maximumMatching(original, std::vector<bool>(original.variableCount(), true));
     throw StructurallySingularError(unmatchedMessage(system, original, p.unmatchedEquations, all));
   }
@@ -104,6 +120,7 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
     flatOf[v] = system.derivativeOf(flatOf[anti]);
   }
   // Differentiate the equations symbolically, predecessors first.
+  TimeDerivative differentiate([&](std::int64_t v) { return system.variable(system.derivativeOf(static_cast<int>(v))); });
   std::vector<int> flatEquation(s.equationCount(), -1);
   for (int e = 0; e < originalEquations; ++e) flatEquation[e] = e;
   for (int e = originalEquations; e < s.equationCount(); ++e) {
@@ -112,8 +129,7 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
     d.component = system.equations[from].component;
     d.description = "d/dt of (" + system.equations[from].description + ")";
     d.differentiatedFrom = from;
-    d.residual = timeDerivative(system.equations[from].residual,
-                                [&](std::int64_t v) { return system.variable(system.derivativeOf(static_cast<int>(v))); });
+    d.residual = differentiate(system.equations[from].residual);
     system.equations.push_back(d);
     flatEquation[e] = static_cast<int>(system.equations.size()) - 1;
     out.differentiatedEquations.push_back(flatEquation[e]);
@@ -122,7 +138,11 @@ IndexReducedSystem reduceIndex(FlatSystem system) {
   // and a fresh matching of it on the highest derivatives.
   // Only the highest-order equations (those not differentiated further) are matched, to the
   // highest derivatives; the lower-order ones are their integrals and constrain the states.
-  out.structure = structureOf(system);
+  // The original equations are unchanged, and so are their rows in `s` (Pantelides only
+  // appends rows): they are taken over instead of collected again.
+  std::vector<std::vector<int>> originalRows(std::make_move_iterator(s.incidence.begin()),
+                                             std::make_move_iterator(s.incidence.begin() + originalEquations));
+  out.structure = structureWithRows(system, std::move(originalRows));
   std::vector<bool> eligible(out.structure.variableCount());
   std::vector<bool> occurs(out.structure.variableCount(), false);
   for (const auto& row : out.structure.incidence)
