@@ -1,6 +1,7 @@
 #include "acausim/engine/solve/Initialization.h"
 
 #include <Eigen/Sparse>
+#include <Eigen/SparseLU>
 #include <Eigen/SparseQR>
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,6 @@
 
 #include "acausim/engine/expr/Transform.h"
 #include "acausim/engine/model/ModelError.h"
-#include "acausim/engine/solve/SparseLuFactorization.h"
 
 namespace acausim {
 
@@ -113,7 +113,10 @@ InitializationResult initializeConsistently(const CompiledModel& model, const st
   // start value, scale 1) is then known only to the tolerance times its scale; the step,
   // quadratically convergent, makes it accurate relative to its own size.
   bool polishing = false, polished = false;  // the last step / it was taken
-  SparseLuFactorization lu;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  struct {
+    std::vector<int> outerIndex, innerIndex;
+  } analysedPattern;  // the pattern `lu` was analysed for
   for (; iteration < options.maxIterations; ++iteration) {
     if (iteration > 0) {
       evaluateJacobian(x);
@@ -136,25 +139,27 @@ InitializationResult initializeConsistently(const CompiledModel& model, const st
     bool solved = false;
     if (rows == n) {
       // As many conditions as unknowns (the usual case, and always at events): Newton with a
-      // sparse LU of A itself (KLU: engine/solve/SparseLuFactorization.h). The entries are
-      // distinct (one per Jacobian entry, one per fixed unknown), so a counting sort by
-      // column gives the compressed columns.
-      std::vector<long> columnStart(static_cast<std::size_t>(n) + 1, 0), rowIndex(triplets.size());
-      std::vector<double> values(triplets.size());
-      for (const auto& t : triplets) ++columnStart[static_cast<std::size_t>(t.col()) + 1];
-      for (int c = 0; c < n; ++c) columnStart[c + 1] += columnStart[c];
-      std::vector<long> fill(columnStart.begin(), columnStart.end() - 1);
-      for (const auto& t : triplets) {
-        const long position = fill[t.col()]++;
-        rowIndex[position] = t.row();
-        values[position] = t.value();
+      // sparse LU of A itself.
+      Eigen::SparseMatrix<double> A(rows, n);
+      A.setFromTriplets(triplets.begin(), triplets.end());
+      A.makeCompressed();
+      // The ordering (COLAMD) and elimination tree depend on the pattern only, which the
+      // iterations usually share: analysed again only when an entry appeared or vanished (a
+      // value became zero or not finite), so every factorization is the one a fresh analysis
+      // gives.
+      const bool samePattern = analysedPattern.outerIndex.size() == static_cast<std::size_t>(A.cols()) + 1 &&
+                               std::equal(A.outerIndexPtr(), A.outerIndexPtr() + A.cols() + 1, analysedPattern.outerIndex.begin()) &&
+                               analysedPattern.innerIndex.size() == static_cast<std::size_t>(A.nonZeros()) &&
+                               std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), analysedPattern.innerIndex.begin());
+      if (!samePattern) {
+        lu.analyzePattern(A);
+        analysedPattern.outerIndex.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.cols() + 1);
+        analysedPattern.innerIndex.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
       }
-      if (lu.factor(n, columnStart, rowIndex, values)) {
-        std::vector<double> solution(rhs.data(), rhs.data() + rows);
-        if (lu.solve(solution)) {
-          step = Eigen::Map<const Eigen::VectorXd>(solution.data(), n);
-          solved = step.allFinite();
-        }
+      lu.factorize(A);
+      if (lu.info() == Eigen::Success) {
+        step = lu.solve(rhs);
+        solved = lu.info() == Eigen::Success && step.allFinite();
       }
     }
     if (!solved) {

@@ -6,7 +6,7 @@
 // Measured (GCC 12, Debian 12, Release; tests/testset + bench/testset_bench.cpp print the
 // same numbers), digits at 1e-6 / 1e-10 and steps at 1e-10:
 //   caraxis 3.74 / 6.79 (4,760 steps)        andrews 4.55 / 7.80 (1,483)
-//   transamp 3.88 / 7.34 (33,594)            transamp_circuit 4.77 / 7.03 (5,439)
+//   transamp 3.88 / 7.34 (33,594)            transamp_circuit 4.77 / 7.43 (5,422)
 //   chemakzo 7.08 / 10.17 (705)              hires 5.95 / 9.96 (1,240)
 //   rober_dae 8.15 / 10.21 (1,535)
 
@@ -65,9 +65,9 @@ TEST(TestSet, TransistorAmplifierNodalDigits) {
   expectDigits("transamp", 1e-10, 7.34 - 0.3);
 }
 // At 1e-10 this problem's digits move by more than the usual margin with the last bits of
-// the start or a 10 % change of the tolerance: 6.76 to 8.24 over rtol 0.7e-10 ... 1.3e-10
-// (measured with the KLU initialization; 6.74 to 7.80 with the Eigen one before it), so
-// its floor is the lowest of those, less 0.15.
+// the start or a 10 % change of the tolerance: 6.74 to 7.80 over rtol 0.7e-10 ... 1.3e-10
+// (7.43 at 1e-10 itself; 6.76 to 8.24 with another LU in the initialization), so its floor
+// is the lowest of those, less 0.15.
 TEST(TestSet, TransistorAmplifierCircuitDigits) {
   expectDigits("transamp_circuit", 1e-6, 4.77 - 0.3);
   expectDigits("transamp_circuit", 1e-10, 6.74 - 0.15);
