@@ -16,7 +16,8 @@ function(acausim_add_test name)
 endfunction()
 
 # ---- engine/ ----
-acausim_add_test(test_engine_expr SOURCES engine/expr/test_expression.cpp engine/expr/test_differentiation.cpp engine/expr/test_gradient.cpp)
+acausim_add_test(test_engine_expr SOURCES engine/expr/test_expression.cpp engine/expr/test_differentiation.cpp engine/expr/test_gradient.cpp
+                 engine/expr/test_node_search.cpp)
 acausim_add_test(test_engine_model SOURCES engine/model/test_flatten.cpp engine/model/test_balance_check.cpp engine/model/test_drawing.cpp)
 acausim_add_test(test_engine_structure SOURCES engine/structure/test_matching.cpp engine/structure/test_block_triangular.cpp)
 acausim_add_test(test_engine_alias SOURCES engine/alias/test_alias_elimination.cpp)

@@ -8,6 +8,7 @@
 
 #include "acausim/engine/expr/Differentiation.h"
 #include "acausim/engine/expr/FlatHashMap.h"
+#include "acausim/engine/expr/NodeSearch.h"
 #include "acausim/engine/expr/Transform.h"
 #include "acausim/engine/model/ModelError.h"
 
@@ -32,56 +33,12 @@ struct LinearForm {
   }
 };
 
-// Whether a sub-graph contains a Variable leaf, memoized over the sub-graphs of one residual
-// (linearForm asks it at every level of its descent, and a sum over the whole model, such as
-// a total energy, would otherwise be walked once per level).
-class VariableOccurrence {
- public:
-  bool operator()(const Expression& root) {
-    if (const char* known = memo_.find(root.get())) return *known;
-    // post-order walk by frames (node, next argument, whether one below holds a variable):
-    // each argument is looked up once, and the walk stops below a node at its first
-    // argument with a variable
-    frames_.clear();
-    frames_.push_back({root.get(), 0, false});
-    bool result = false;
-    while (!frames_.empty()) {
-      Frame& frame = frames_.back();
-      if (!frame.contains && frame.next < frame.node->arguments.size()) {
-        const ExpressionNode* argument = frame.node->arguments[frame.next].get();
-        if (const char* known = memo_.find(argument)) {
-          frame.contains = *known != 0;
-          ++frame.next;
-        } else {
-          frames_.push_back({argument, 0, false});
-        }
-        continue;
-      }
-      const bool contains = frame.contains || frame.node->operation == Operation::Variable;
-      memo_.insert(frame.node, contains ? 1 : 0);
-      frames_.pop_back();
-      if (frames_.empty()) {
-        result = contains;
-      } else {
-        Frame& parent = frames_.back();
-        parent.contains = contains;
-        ++parent.next;
-      }
-    }
-    return result;
-  }
+// Whether a sub-graph contains a Variable leaf (engine/expr/NodeSearch.h): linearForm asks it
+// at every level of its descent, and a sum over the whole model, such as a total energy,
+// would otherwise be walked once per level.
+bool isVariable(Operation operation) { return operation == Operation::Variable; }
 
- private:
-  struct Frame {
-    const ExpressionNode* node;
-    std::size_t next;
-    bool contains;
-  };
-  FlatHashMap<const ExpressionNode*, char, AddressHash> memo_;  // the residuals keep their nodes alive
-  std::vector<Frame> frames_;
-};
-
-bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOccurrence& hasVariable, int budget = 64) {
+bool linearForm(const Expression& e, double scale, LinearForm& form, NodeSearch& hasVariable, int budget = 64) {
   if (budget <= 0) return false;
   if (!hasVariable(e)) {
     form.offset = form.offset + scale * e;
@@ -103,7 +60,7 @@ bool linearForm(const Expression& e, double scale, LinearForm& form, VariableOcc
 }
 
 bool linearForm(const Expression& e, double scale, LinearForm& form) {
-  VariableOccurrence hasVariable;
+  NodeSearch hasVariable(isVariable, NodeSearch::Roots::CallerKeeps);  // `e` keeps its nodes alive
   return linearForm(e, scale, form, hasVariable);
 }
 
@@ -168,7 +125,7 @@ AliasResult eliminateAliases(FlatSystem input) {
   int removed = 0;
   // One memo of variable occurrence for all residuals: `input` keeps their nodes alive, and
   // a node shared by several residuals is walked once.
-  VariableOccurrence hasVariable;
+  NodeSearch hasVariable(isVariable, NodeSearch::Roots::CallerKeeps);
   LinearForm form, factor;  // factor: sorted by representative, as a map would be
   std::vector<std::pair<int, double>> terms, roots;  // kept from one equation to the next
   for (std::size_t k = 0; k < input.equations.size(); ++k) {

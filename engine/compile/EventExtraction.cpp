@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "acausim/engine/expr/FlatHashMap.h"
+#include "acausim/engine/expr/NodeSearch.h"
 
 namespace acausim {
 
@@ -27,49 +28,11 @@ class Extractor {
     namer_ = [](const ExpressionNode& n) { return std::string(operationName(n.operation)) + "#" + std::to_string(n.index); };
   }
 
-  // Whether a sub-graph holds anything rewrite() changes (a relation, sample() or
-  // noEvent()): most residuals hold none, and this walk, memoized over the whole system (its
-  // equations keep their nodes alive) with a byte per node, is cheaper than the rewriting
-  // walk, which gives back such a graph unchanged.
-  bool holdsEventOperation(const Expression& e) {
-    const ExpressionNode* root = e.get();
-    if (const char* known = holds_.find(root)) return *known != 0;
-    keepAlive_.push_back(e);  // the walked nodes' addresses stay theirs while the memo lives
-    // post-order walk by frames (node, next argument, whether one below holds): each
-    // argument is looked up once
-    frames_.clear();
-    frames_.push_back({root, 0, false});
-    bool result = false;
-    while (!frames_.empty()) {
-      Frame& frame = frames_.back();
-      const std::size_t count = frame.node->arguments.size();
-      if (!frame.holds && frame.next < count) {
-        const ExpressionNode* argument = frame.node->arguments[frame.next].get();
-        if (const char* known = holds_.find(argument)) {
-          frame.holds = *known != 0;
-          ++frame.next;
-        } else {
-          frames_.push_back({argument, 0, false});
-        }
-        continue;
-      }
-      const Operation op = frame.node->operation;
-      const bool holds = frame.holds || op == Operation::NoEvent || op == Operation::Sample || isRelation(op);
-      holds_.insert(frame.node, holds ? 1 : 0);
-      frames_.pop_back();
-      if (frames_.empty()) {
-        result = holds;
-      } else {
-        Frame& parent = frames_.back();
-        parent.holds = holds;
-        ++parent.next;
-      }
-    }
-    return result;
-  }
-
   Expression rewrite(const Expression& e, bool insideNoEvent) {
-    if (!holdsEventOperation(e)) return e;
+    // Most residuals hold nothing rewrite() changes (a relation, sample() or noEvent()); the
+    // search, memoized over the whole system with a byte per node, is cheaper than the
+    // rewriting walk, which would give such a graph back unchanged.
+    if (!holdsEventOperation_(e)) return e;
     auto& memo = memo_[insideNoEvent ? 1 : 0];
     if (const auto* found = memo.find(e.get())) return found->second;
     Expression result = e;
@@ -115,16 +78,8 @@ class Extractor {
   std::map<std::string, int> relationIndex_, sampleIndex_;
   // per insideNoEvent (0, 1): node -> (node kept alive, rewritten node)
   FlatHashMap<const ExpressionNode*, std::pair<Expression, Expression>, AddressHash> memo_[2];
-  // holdsEventOperation's memo, the roots of its walks (so that no address in it is freed
-  // and reused by another node) and its stack
-  FlatHashMap<const ExpressionNode*, char, AddressHash> holds_;
-  std::vector<Expression> keepAlive_;
-  struct Frame {
-    const ExpressionNode* node;
-    std::size_t next;
-    bool holds;
-  };
-  std::vector<Frame> frames_;
+  NodeSearch holdsEventOperation_{[](Operation op) { return op == Operation::NoEvent || op == Operation::Sample || isRelation(op); },
+                                  NodeSearch::Roots::SearchKeeps};
 };
 
 }  // namespace
