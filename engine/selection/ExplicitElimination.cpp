@@ -223,8 +223,9 @@ std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const Com
   result.xStart.push_back(0);
   result.directStart.push_back(0);
   result.couplingStart.push_back(0);
+  std::vector<int> columns;  // one concatenation of patterns at a time, its memory kept
   for (int k = 0; k < eliminated; ++k) {
-    std::vector<int> columns;
+    columns.clear();
     for (const Entry& e : rows[eliminatedRow[k]]) {
       if (e.column == eliminatedColumn[k]) continue;
       if (reducedColumn[e.column] >= 0) {
@@ -257,7 +258,7 @@ std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const Com
   result.rowDirectStart.push_back(0);
   result.rowCouplingStart.push_back(0);
   for (std::size_t i = 0; i < keptRows.size(); ++i) {
-    std::vector<int> columns;
+    columns.clear();
     for (const Entry& e : rows[keptRows[i]]) {
       if (reducedColumn[e.column] >= 0) {
         columns.push_back(reducedColumn[e.column]);
@@ -333,18 +334,23 @@ std::shared_ptr<const ExplicitEliminationPlan> planExplicitElimination(const Com
   TapeBuilder pivots(model.inputCount(), [&m](const ExpressionNode& leaf) { return m.inputSlot(leaf); });
   std::vector<int> order(static_cast<std::size_t>(variableCount), -1);
   for (int k = 0; k < eliminated; ++k) order[result.variables[k]] = k;
+  // One pass over each residual: v := 0, and a check of the other variables read. One
+  // Substitution, cleared per residual (each is rewritten on its own), keeps its memory.
+  int variable = -1, storeIndex = 0;
+  bool orderBroken = false;
+  Substitution zeroTheUnknown([&](const Expression& leaf) -> std::optional<Expression> {
+    if (leaf.operation() != Operation::Variable) return std::nullopt;
+    if (leaf.index() == variable) return constant(0.0);
+    if (order[leaf.index()] >= storeIndex) orderBroken = true;
+    return std::nullopt;
+  });
   for (int k = 0; k < eliminated; ++k) {
-    const int variable = result.variables[k];
+    variable = result.variables[k];
+    storeIndex = k;
     const Expression& residual = model.system().equations[result.equations[k]].residual;
     const Expression& coefficient = model.jacobian()[model.jacobianEntry(result.equations[k], variable)].value;
-    // One pass over the residual: v := 0, and a check of the other variables read.
-    bool orderBroken = false;
-    const Expression rest = substitute(residual, [&](const Expression& leaf) -> std::optional<Expression> {
-      if (leaf.operation() != Operation::Variable) return std::nullopt;
-      if (leaf.index() == variable) return constant(0.0);
-      if (order[leaf.index()] >= k) orderBroken = true;
-      return std::nullopt;
-    });
+    zeroTheUnknown.clear();
+    const Expression rest = zeroTheUnknown(residual);
     if (orderBroken) return nullptr;
     builder.addStore(variable, -rest / coefficient);
     pivots.addOutput(coefficient);
