@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/TestFiles.h"
+
 namespace acausim::test_support {
 
 /// A fresh folder `prefix_PID_name` under the test temporary directory: one per test
@@ -19,13 +21,6 @@ inline std::string freshTemporaryDir(const std::string& prefix, const std::strin
   const std::filesystem::path p = std::filesystem::path(::testing::TempDir()) / (prefix + "_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(p);
   return p.string();
-}
-
-inline std::string readWholeFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 /// Writes a sweep spec into dir (created) and returns its path.

@@ -11,18 +11,15 @@
 #include "acausim/engine/io/MatWriter.h"
 #include "acausim/apps/cli/CommandLine.h"
 #include "tests/apps/cli/InProcessCommand.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 
 using acausim::test_cli::Output;
 using acausim::test_cli::run;
 
 namespace {
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 std::string temporary(const std::string& name) {
   return ::testing::TempDir() + "acausim_cli_" + std::to_string(::getpid()) + "_" + name;  // one set per test process
 }
@@ -48,10 +45,10 @@ TEST(CommandLine, RunWritesCsvAndSummary) {
   const std::string csv = temporary("p.csv"), json = temporary("p.json");
   const Output o = run({"run", "pendulum_cartesian", "--param", "L=1.5", "--t-end", "1", "--dt", "0.5", "--out", csv, "--summary", json});
   ASSERT_EQ(o.status, 0) << o.err;
-  const std::string text = readFile(csv);
+  const std::string text = readWholeFile(csv);
   EXPECT_EQ(text.substr(0, text.find('\n')), "time,x,y,vx,vy,lambda");
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);  // header + t = 0, 0.5, 1
-  const std::string summary = readFile(json);
+  const std::string summary = readWholeFile(json);
   EXPECT_NE(summary.find("\"period_theory\""), std::string::npos);
   EXPECT_NE(summary.find("\"L\": 1.5"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"steps\""), std::string::npos);
@@ -78,9 +75,9 @@ TEST(CommandLine, FailedRunKeepsResultsAndExitsNonZero) {
   const Output o = run({"run", "pendulum_cartesian", "--max-steps", "300", "--t-end", "2", "--out", csv, "--summary", json});
   EXPECT_EQ(o.status, 1) << o.out;
   EXPECT_NE(o.err.find("exceeded 300 integrator steps at t = "), std::string::npos) << o.err;
-  const std::string text = readFile(csv);
+  const std::string text = readWholeFile(csv);
   EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 20);
-  EXPECT_NE(readFile(json).find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(readWholeFile(json).find("\"status\": \"failed\""), std::string::npos);
 }
 
 TEST(CommandLine, StructuralParametersRecompile) {
@@ -98,7 +95,7 @@ TEST(CommandLine, MatOutputHoldsTheSameSeriesAsCsv) {
   ASSERT_EQ(run({"run", "pendulum_cartesian", "--t-end", "1", "--dt", "0.1", "--out", mat, "--quiet"}).status, 0);
   ASSERT_EQ(run({"run", "pendulum_cartesian", "--t-end", "1", "--dt", "0.1", "--out", csv, "--quiet"}).status, 0);
   const acausim::MatResult m = acausim::readMatFile(mat);
-  std::istringstream lines(readFile(csv));
+  std::istringstream lines(readWholeFile(csv));
   std::string line;
   std::getline(lines, line);  // header
   const auto x = m.values("x"), time = m.values("time");
@@ -137,7 +134,7 @@ TEST(CommandLine, SolverOption) {
   const std::string json = temporary("solver.json");
   Output o = run({"run", "bouncing_ball", "--t-end", "1", "--solver", "cvode-bdf", "--summary", json});
   ASSERT_EQ(o.status, 0) << o.err;
-  const std::string summary = readFile(json);
+  const std::string summary = readWholeFile(json);
   EXPECT_NE(summary.find("\"integrator\": \"cvode-bdf\""), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"right_hand_side_evaluations\""), std::string::npos);
   o = run({"run", "bouncing_ball", "--t-end", "1", "--solver", "rk4", "--fixed-step", "1e-3", "--quiet"});

@@ -21,18 +21,14 @@
 #include "acausim/models/BuiltinModels.h"
 #include "tests/apps/pictures/XmlCheck.h"
 #include "tests/apps/pictures/HeadlessBrowser.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 using acausim::test_browser::capture;
 using acausim::test_browser::findChromium;
 
 namespace {
-
-std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 
 
@@ -74,8 +70,8 @@ TEST(GaitReport, RimlessWheelPageHasTheJsonsNumbersWellFormedPicturesAndOpensOff
   ASSERT_EQ(status, 0) << err.str();
   for (const char* file : {"report.html", "gait.json", "period.csv", "period.csv.run.json", "period.html"})
     ASSERT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
-  const nlohmann::json j = nlohmann::json::parse(readText(dir + "/gait.json"));
-  const std::string page = readText(dir + "/report.html");
+  const nlohmann::json j = nlohmann::json::parse(readWholeFile(dir + "/gait.json"));
+  const std::string page = readWholeFile(dir + "/report.html");
 
   // The multipliers' rows, in order, with the JSON's values.
   std::vector<std::array<double, 3>> rows;

@@ -27,6 +27,9 @@
 #include "acausim/engine/io/MatReader.h"
 #include "acausim/models/BuiltinModels.h"
 #include "tests/apps/cli/InProcessCommand.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 namespace fs = std::filesystem;
 
@@ -41,13 +44,6 @@ std::string freshDir(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
-}
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::size_t entries(const fs::path& dir) {
@@ -94,7 +90,7 @@ TEST(ExitStatus, EveryCodeOfTheTableIsReachableAndTheTableIsInHelpAndReadme) {
             (std::vector<int>{0, 1, 2, 3, 4}));
   const std::string help = run({"--help"}).out;
   EXPECT_NE(help.find(acausim::kExitStatusTable), std::string::npos) << help;
-  const std::string readme = readFile(std::string(ACAUSIM_SOURCE_DIR) + "/README.md");
+  const std::string readme = readWholeFile(std::string(ACAUSIM_SOURCE_DIR) + "/README.md");
   for (const char* line : {"| 0 | success", "| 1 | simulation or initialization failure", "| 2 | bad command line",
                            "| 3 | I/O error", "| 4 | some runs of a sweep failed"})
     EXPECT_NE(readme.find(line), std::string::npos) << "README.md lacks: " << line;
@@ -118,7 +114,7 @@ TEST(WriteFailure, AResultFileThatFillsTheDiskPartWayIsAnIoErrorAndLeavesNoFile)
     EXPECT_NE(o.err.find("'" + out + "'"), std::string::npos) << o.err;
     EXPECT_NE(o.err.find(std::strerror(ENOSPC)), std::string::npos) << o.err;
     EXPECT_EQ(entries(full), 0u) << "a result file or temporary was left in " << full;
-    const std::string json = readFile(summary);
+    const std::string json = readWholeFile(summary);
     EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos) << json;
     EXPECT_NE(json.find(std::strerror(ENOSPC)), std::string::npos) << json;
   }
@@ -160,7 +156,7 @@ TEST(WriteFailure, ASmallFileSystemPartWayLosesNothing) {
       fact(std::string(extension) + ".status", std::to_string(o.status));
       fact(std::string(extension) + ".err", o.err);
       fact(std::string(extension) + ".entries", std::to_string(entries(mountPoint)));
-      fact(std::string(extension) + ".summary", readFile(summary));
+      fact(std::string(extension) + ".summary", readWholeFile(summary));
     }
     const std::string spec = writeSpec(outside, R"({"model": "mass_spring_damper", "sweep": {"damper.d": [0.1, 0.2, 0.3, 0.4]},
         "t_end": 4, "dt": 0.001, "save": ["mass.s", "mass.v"]})");
@@ -246,12 +242,12 @@ TEST(BoundedMemory, ALongHorizonRunsUnderAMemoryLimit) {
   }
   int status = 0;
   waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status)) << readFile(dir + "/log.txt");
-  EXPECT_EQ(WEXITSTATUS(status), 0) << readFile(dir + "/log.txt");
-  const std::string json = readFile(summary);
+  ASSERT_TRUE(WIFEXITED(status)) << readWholeFile(dir + "/log.txt");
+  EXPECT_EQ(WEXITSTATUS(status), 0) << readWholeFile(dir + "/log.txt");
+  const std::string json = readWholeFile(summary);
   EXPECT_NE(json.find("\"rows\": 1000001"), std::string::npos) << json.substr(0, 2000);
   EXPECT_NE(json.find("summary figures not computed"), std::string::npos) << json.substr(0, 2000);
-  EXPECT_NE(readFile(dir + "/log.txt").find("note: summary figures not computed"), std::string::npos);
+  EXPECT_NE(readWholeFile(dir + "/log.txt").find("note: summary figures not computed"), std::string::npos);
 #endif
 }
 
@@ -265,7 +261,7 @@ TEST(LoadedLibraries, ACsvRunLoadsNeitherMpiNorHdf5) {
   ASSERT_EQ(run({"run", "chain", "--param", "n=2", "--t-end", "1", "--out", dir + "/c.csv", "--quiet"}).status, 0);
   ASSERT_EQ(run({"run", "chain", "--param", "n=2", "--t-end", "1", "--out", dir + "/c.mat", "--quiet"}).status, 0);
   ASSERT_EQ(run({"list"}).status, 0);
-  const std::string maps = readFile("/proc/self/maps");
+  const std::string maps = readWholeFile("/proc/self/maps");
   ASSERT_NE(maps.find("libc"), std::string::npos);  // the file is what it should be
   for (const char* library : {"libmpi", "libopen-pal", "libhdf5", "libmatio", "libhwloc", "libevent", "libpmix"})
     EXPECT_EQ(maps.find(library), std::string::npos) << library << " is mapped";
@@ -317,7 +313,7 @@ ProgramRun runProgram(const std::vector<std::string>& args, const std::string& c
   }
   int status = 0;
   waitpid(child, &status, 0);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(traceFile)};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readWholeFile(traceFile)};
 }
 
 // Issue 13: Cairo (and fontconfig, freetype, pixman, X11 under it) is in the plugin
@@ -341,7 +337,7 @@ TEST(LoadedLibraries, NeitherListNorACsvRunLoadsCairoAPngPlotDoes) {
   EXPECT_NE(png.trace.find("libacausim_cairo.so"), std::string::npos);  // through the plugin ...
   EXPECT_NE(png.trace.find("file=libcairo.so"), std::string::npos);     // ... which brings Cairo
   // a PNG: the signature, then the IHDR chunk with a picture's size (read here byte by byte)
-  const std::string bytes = readFile(dir + "/c.png");
+  const std::string bytes = readWholeFile(dir + "/c.png");
   ASSERT_GT(bytes.size(), 33u);
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(bytes.substr(12, 4), "IHDR");
@@ -364,7 +360,7 @@ TEST(LoadedLibraries, NeitherListNorACsvRunLoadsCairoAPngPlotDoes) {
   const ProgramRun svg = runProgram({"plot", dir + "/c.csv", "--out", dir + "/d.svg", "--quiet"}, missing);
   EXPECT_EQ(svg.status, 0) << svg.trace;
   EXPECT_EQ(svg.trace.find("file=libcairo"), std::string::npos);
-  EXPECT_NE(readFile(dir + "/d.svg").find("<polyline"), std::string::npos);
+  EXPECT_NE(readWholeFile(dir + "/d.svg").find("<polyline"), std::string::npos);
 }
 
 // ---------------------------------------------------------------- the smaller items
@@ -434,8 +430,8 @@ TEST(CommandLineChecks, AFailedRunsSummaryHasTheTimeItReached) {
   const std::string dir = freshDir("failed");
   const Output o = run({"run", "pendulum_cartesian", "--max-steps", "300", "--t-end", "2", "--out", dir + "/f.csv", "--summary", dir + "/f.json"});
   EXPECT_EQ(o.status, 1);
-  const std::string json = readFile(dir + "/f.json");
-  const std::string csv = readFile(dir + "/f.csv");
+  const std::string json = readWholeFile(dir + "/f.json");
+  const std::string csv = readWholeFile(dir + "/f.csv");
   const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
   const double reached = std::stod(last.substr(0, last.find(',')));
   EXPECT_GT(reached, 0.3);

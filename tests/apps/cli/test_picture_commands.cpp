@@ -19,6 +19,9 @@
 #include "acausim/models/BuiltinModels.h"
 #include "tests/apps/pictures/XmlCheck.h"
 #include "tests/apps/cli/InProcessCommand.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 using acausim::test_xml::Element;
 namespace pictures = acausim::pictures;
@@ -28,13 +31,6 @@ using acausim::test_cli::run;
 
 namespace {
 
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string temporary(const std::string& name) {
   return ::testing::TempDir() + "acausim_pictures_" + std::to_string(::getpid()) + "_" + name;
@@ -61,7 +57,7 @@ TEST(PictureCommands, RunLeavesARecordAndPlotTakesUnitsAndEventsFromIt) {
   const Output o = run({"plot", csv, "--vars", "h", "--vars", "v,apex", "--out", svg});
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.out.find("3 series in 2 panels"), std::string::npos) << o.out;
-  const Element root = acausim::test_xml::parseXml(readFile(svg));
+  const Element root = acausim::test_xml::parseXml(readWholeFile(svg));
   EXPECT_EQ(countClass(root, "g", "plot-panel"), 2u);
   EXPECT_EQ(countClass(root, "g", "series"), 3u);
   std::set<std::string> texts;
@@ -107,7 +103,7 @@ TEST(PictureCommands, PlotReadsMatResultsWithTheirUnits) {
   ASSERT_EQ(run({"run", "bouncing_ball", "--t-end", "1", "--out", mat, "--quiet"}).status, 0);
   std::filesystem::remove(mat + ".run.json");  // the units must come from the .mat file itself
   ASSERT_EQ(run({"plot", mat, "--vars", "v", "--out", svg, "--quiet"}).status, 0);
-  EXPECT_NE(readFile(svg).find(">v [m/s]</text>"), std::string::npos);
+  EXPECT_NE(readWholeFile(svg).find(">v [m/s]</text>"), std::string::npos);
 }
 
 TEST(PictureCommands, DrawOverlaysPosesOfThePlanarChainAndAnimatesIt) {
@@ -116,7 +112,7 @@ TEST(PictureCommands, DrawOverlaysPosesOfThePlanarChainAndAnimatesIt) {
   const Output o = run({"draw", csv, "--every", "0.5", "--out", svg});
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.out.find("3 poses"), std::string::npos) << o.out;
-  const Element root = acausim::test_xml::parseXml(readFile(svg));
+  const Element root = acausim::test_xml::parseXml(readWholeFile(svg));
   // 3 poses x 2 links x 2 bars (to the centre, to the end): body segments in the body colour
   const std::size_t bars = acausim::test_xml::countElements(root, [](const Element& e) { return e.name == "line" && e.attribute("stroke") == "#1e293b"; });
   EXPECT_EQ(bars, 12u);
@@ -127,7 +123,7 @@ TEST(PictureCommands, DrawOverlaysPosesOfThePlanarChainAndAnimatesIt) {
   EXPECT_EQ(joints, 6u);
 
   ASSERT_EQ(run({"draw", csv, "--animate", "--every", "0.1", "--out", animation, "--quiet"}).status, 0);
-  const Element animated = acausim::test_xml::parseXml(readFile(animation));
+  const Element animated = acausim::test_xml::parseXml(readWholeFile(animation));
   EXPECT_EQ(countClass(animated, "g", "frame"), 11u);  // rows at 0, 0.1, ..., 1
   EXPECT_EQ(acausim::test_xml::countElements(animated, [](const Element& e) { return e.name == "animate"; }), 11u);
 
@@ -154,7 +150,7 @@ TEST(PictureCommands, ReportOfAModelWithoutDrawingPlotsItsOutputs) {
   ASSERT_EQ(run({"run", "pendulum_cartesian", "--t-end", "1", "--out", csv, "--quiet"}).status, 0);
   const Output o = run({"report", csv, "--out", page});
   ASSERT_EQ(o.status, 0) << o.err;
-  const std::string html = readFile(page);
+  const std::string html = readWholeFile(page);
   const auto svgs = acausim::test_xml::inlineSvgs(html);
   // x, y, vx, vy, lambda: units m (x, y), m/s (vx, vy), lambda's own: three plots, five series
   std::size_t series = 0;
@@ -174,7 +170,7 @@ TEST(PictureCommands, RunReportKeepsAFailedRunsPage) {
   EXPECT_EQ(o.status, 1);
   ASSERT_TRUE(std::filesystem::exists(dir + "/results.csv"));
   ASSERT_TRUE(std::filesystem::exists(dir + "/report.html")) << o.err;
-  const std::string html = readFile(dir + "/report.html");
+  const std::string html = readWholeFile(dir + "/report.html");
   EXPECT_NE(html.find("The run failed:"), std::string::npos);
   EXPECT_NE(html.find("badge failed"), std::string::npos);
   EXPECT_NE(html.find("id=\"animation\""), std::string::npos);  // the rows up to the failure, drawn
@@ -185,7 +181,7 @@ TEST(PictureCommands, SweepWritesItsSummaryPageBesideTheCsv) {
   std::ofstream(spec) << R"({"model": "mass_spring_damper", "sweep": {"damper.d": [0.1, 0.5, 2.0]}, "t_end": 2, "save": []})";
   const Output o = run({"sweep", spec, "--out", dir, "--jobs", "1", "--quiet"});
   ASSERT_EQ(o.status, 0) << o.err;
-  const std::string html = readFile(dir + "/summary.html");
+  const std::string html = readWholeFile(dir + "/summary.html");
   ASSERT_FALSE(html.empty());
   const pictures::CsvTable summary = pictures::readCsvFile(dir + "/summary.csv");
   const auto svgs = acausim::test_xml::inlineSvgs(html);

@@ -19,6 +19,9 @@
 #include "acausim/apps/workprecision/WorkPrecisionDiagram.h"
 #include "acausim/engine/io/CsvWriter.h"
 #include "acausim/models/BuiltinModels.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 using namespace acausim;
 using namespace acausim::workprecision;
@@ -36,13 +39,6 @@ ResultTable table(const std::vector<std::string>& names, const std::vector<std::
 
 std::string temporary(const std::string& name) {
   return ::testing::TempDir() + "acausim_wp_" + std::to_string(::getpid()) + "_" + name;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
@@ -274,9 +270,9 @@ TEST(WorkPrecisionCommand, WritesTheCsvEndToEnd) {
   const std::string command = std::string(ACAUSIM_BINARY) +
                               " workprecision bouncing_ball --t-end 1 --solvers ida,cvode-bdf,arkode-erk,rk4 --tolerances 1e-4..1e-6"
                               " --fixed-steps 1e-2,1e-3 --runs 2 --cold-runs 1 --out " + dir + " > " + log + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << readFile(log);
+  ASSERT_EQ(std::system(command.c_str()), 0) << readWholeFile(log);
   const auto rows = readCsv(dir + "/workprecision.csv");
-  ASSERT_EQ(rows.size(), 1u + 3 * 3 + 2) << readFile(dir + "/workprecision.csv");
+  ASSERT_EQ(rows.size(), 1u + 3 * 3 + 2) << readWholeFile(dir + "/workprecision.csv");
   const std::vector<std::string>& header = rows[0];
   auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
@@ -300,7 +296,7 @@ TEST(WorkPrecisionCommand, WritesTheCsvEndToEnd) {
   }
   EXPECT_EQ(perSolver, (std::map<std::string, int>{{"ida", 3}, {"cvode-bdf", 3}, {"arkode-erk", 3}, {"rk4", 2}}));
   // the diagram: an SVG with a series group per integrator (apps/pictures/Plot.h names them)
-  const std::string svg = readFile(dir + "/workprecision.svg");
+  const std::string svg = readWholeFile(dir + "/workprecision.svg");
   ASSERT_NE(svg.find("<svg"), std::string::npos);
   for (const char* name : {"ida", "cvode-bdf", "arkode-erk", "rk4"})
     EXPECT_NE(svg.find("data-name=\"" + std::string(name) + "\""), std::string::npos) << name;
@@ -312,7 +308,7 @@ TEST(WorkPrecisionCommand, WritesTheCsvEndToEnd) {
   ASSERT_EQ(std::system((std::string(ACAUSIM_BINARY) + " workprecision bouncing_ball --t-end 1 --solvers cvode-adams --tolerances 1e-6 --runs 1"
                          " --cold-runs 0 --vars h --quiet --reference " + reference + " --out " + dir2 + " > " + log + " 2>&1").c_str()),
             0)
-      << readFile(log);
+      << readWholeFile(log);
   const auto rows2 = readCsv(dir2 + "/workprecision.csv");
   ASSERT_EQ(rows2.size(), 2u);
   EXPECT_EQ(rows2[1][column("reference")], reference);
@@ -324,7 +320,7 @@ TEST(WorkPrecisionCommand, WritesTheCsvEndToEnd) {
   ASSERT_EQ(std::system((std::string(ACAUSIM_BINARY) + " workprecision pendulum_cartesian --t-end 0.5 --solvers ida,cvode-bdf --tolerances 1e-5"
                          " --runs 1 --cold-runs 0 --out " + dir3 + " > " + log + " 2>&1").c_str()),
             0);
-  const std::string said = readFile(log);
+  const std::string said = readWholeFile(log);
   EXPECT_NE(said.find("cvode-bdf refused: the integrator cvode-bdf integrates ODEs only"), std::string::npos) << said;
   const auto rows3 = readCsv(dir3 + "/workprecision.csv");
   ASSERT_EQ(rows3.size(), 3u);
@@ -336,7 +332,7 @@ TEST(WorkPrecisionCommand, WritesTheCsvEndToEnd) {
   for (const std::string& args : std::vector<std::string>{" workprecision bouncing_ball --solvers ida,cvode", " workprecision bouncing_ball --tolerances 1e-3..oops --out " + dir3,
                                  " workprecision bouncing_ball --solvers rk4 --out " + dir3, " workprecision bouncing_ball"}) {
     const int status = std::system((std::string(ACAUSIM_BINARY) + args + " > " + log + " 2>&1").c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << args << ": " << readFile(log);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << args << ": " << readWholeFile(log);
   }
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir2);

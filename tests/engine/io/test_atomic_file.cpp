@@ -15,6 +15,9 @@
 #include "acausim/engine/io/CsvWriter.h"
 #include "acausim/engine/io/MatWriter.h"
 #include "acausim/engine/io/OutputError.h"
+#include "tests/TestFiles.h"
+
+using acausim::test_support::readWholeFile;
 
 using namespace acausim;
 namespace fs = std::filesystem;
@@ -26,13 +29,6 @@ std::string freshDir(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
-}
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::size_t entries(const std::string& dir) {
@@ -64,7 +60,7 @@ TEST(AtomicFile, AppearsOnlyWhenCommittedWithItsSizeAndChecksum) {
     EXPECT_EQ(facts.checksum, fnv1a64(text.data(), text.size()));
     EXPECT_EQ(readFileFacts(path), facts);
   }
-  EXPECT_EQ(readAll(path), text);
+  EXPECT_EQ(readWholeFile(path), text);
   EXPECT_EQ(entries(dir), 1u);  // no temporary left
   // FNV-1a 64 reference values (the published test vectors for "" and "a")
   EXPECT_EQ(fnv1a64("", 0), 0xcbf29ce484222325ULL);
@@ -80,7 +76,7 @@ TEST(AtomicFile, WithoutChecksumTheFileIsTheSameAndItsSizeStillChecked) {
   const FileFacts facts = file.commit(FileChecksum::Skip);
   EXPECT_EQ(facts.bytes, text.size());
   EXPECT_EQ(facts.checksum, 0u);
-  EXPECT_EQ(readAll(path), text);
+  EXPECT_EQ(readWholeFile(path), text);
   EXPECT_EQ(readFileFacts(path)->checksum, fnv1a64(text.data(), text.size()));
   EXPECT_EQ(entries(dir), 1u);
   // A write the disk refuses fails the same way with or without the checksum.
@@ -114,7 +110,7 @@ TEST(AtomicFile, OverwritesAHeaderWrittenBefore) {
   file.write("0000-body");
   file.overwrite(0, "1234", 4);
   file.commit();
-  EXPECT_EQ(readAll(path), "1234-body");
+  EXPECT_EQ(readWholeFile(path), "1234-body");
 }
 
 TEST(AtomicFile, AFailedWriteNamesTheFileAndTheCauseAndLeavesNoFile) {
@@ -134,7 +130,7 @@ TEST(AtomicFile, AFailedWriteNamesTheFileAndTheCauseAndLeavesNoFile) {
     EXPECT_NE(m.find("'" + path + "'"), std::string::npos) << m;
     EXPECT_NE(m.find(std::strerror(ENOSPC)), std::string::npos) << m;
   }
-  EXPECT_EQ(readAll(path), "the previous complete version\n");  // the old file untouched
+  EXPECT_EQ(readWholeFile(path), "the previous complete version\n");  // the old file untouched
   EXPECT_EQ(entries(dir), 1u);                                   // the temporary removed
 }
 
@@ -182,7 +178,7 @@ TEST(CsvWriter, RowsUpToAFailedRunAreCommittedAsACompleteFile) {
   writer.row(0.5, {1e-300});
   writer.end();
   ASSERT_TRUE(writer.committed()) << writer.error();
-  EXPECT_EQ(readAll(path), "time,x\n0,0.1\n0.5,1e-300\n");  // printf's %.15g
+  EXPECT_EQ(readWholeFile(path), "time,x\n0,0.1\n0.5,1e-300\n");  // printf's %.15g
   EXPECT_EQ(readFileFacts(path), writer.facts());
 }
 
